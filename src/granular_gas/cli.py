@@ -1,0 +1,134 @@
+"""Command line: ``granular-gas simulate ... --out run.nc``.
+
+Bad parameters are reported (naming the parameter and its range) before any
+work and nothing is written; the exit status is then 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from .params import ParameterError, RunParameters
+
+
+def parse_grid(text):
+    """A tau grid: ``"0:20:0.5"`` (start:stop:step, stop included) or ``"1,2,5"``."""
+    text = text.strip()
+    if not text:
+        return ()
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise argparse.ArgumentTypeError(f"a grid is start:stop:step, got {text!r}")
+        try:
+            start, stop, step = (float(p) for p in parts)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"a grid is start:stop:step of numbers, got {text!r}") from None
+        if not step > 0:
+            raise argparse.ArgumentTypeError(f"the step of a grid must be > 0, got {text!r}")
+        count = int(np.floor((stop - start) / step + 1e-9)) + 1
+        if count < 1 or count > 10_000_000:
+            raise argparse.ArgumentTypeError(f"a grid must have between 1 and 10^7 points, got {text!r}")
+        return tuple(float(start + i * step) for i in range(count))
+    try:
+        return tuple(float(p) for p in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a grid is start:stop:step or a comma-separated list, got {text!r}") from None
+
+
+def _simulate_parser(sub):
+    p = sub.add_parser(
+        "simulate",
+        help="run one simulation and write a netCDF file",
+        description="Event-driven simulation of the free cooling of a 1D granular gas. "
+        "T = <v^2>, tau = 2N/n (collisions per grain).",
+    )
+    g = p.add_argument_group("model")
+    g.add_argument("--n", type=int, help="number of grains (>= 1)")
+    g.add_argument("--length", type=float, default=1.0, help="line length L (> 0; default 1)")
+    g.add_argument("--alpha", type=float, default=0.9, help="grain-grain restitution, in (0, 1] (default 0.9)")
+    g.add_argument("--wall-alpha", type=float, help="wall restitution, in (0, 1] (default: alpha)")
+    g.add_argument("--boundary", default="walls", help="walls | periodic (default walls)")
+    g = p.add_argument_group("initial state")
+    g.add_argument("--v-max", type=float, default=1.0, help="initial velocity scale (default 1)")
+    g.add_argument("--init", default="uniform", help="uniform | gaussian (same T0 = v_max^2/3)")
+    g.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    g.add_argument("--restart", help="start from the final state (x_final, v_final) of this netCDF file")
+    g = p.add_argument_group("stopping")
+    g.add_argument("--tau-end", type=float, help="stop at tau = 2N/n")
+    g.add_argument("--t-end", type=float, help="stop at physical time t")
+    g.add_argument("--max-events", type=int, help="stop after this many events")
+    g.add_argument("--wall-time", type=float, help="stop after this many seconds")
+    g = p.add_argument_group("inelastic collapse")
+    g.add_argument("--regularization", default="none", help="none | tc | cutoff")
+    g.add_argument("--t-c", type=float, help="TC model: contact duration t_c (physical time)")
+    g.add_argument("--delta", type=float, help="velocity cutoff: relative speed below which collisions are elastic")
+    g.add_argument("--on-collapse", default="stop", help="stop | continue (default stop)")
+    g = p.add_argument_group("what to record")
+    g.add_argument("--record-tau", type=parse_grid, default=(), help="tau grid of the temperature series, e.g. 0:100:0.5")
+    g.add_argument("--snapshot-tau", type=parse_grid, default=(), help="tau of snapshots (x, v, gaps)")
+    g.add_argument("--histogram-tau", type=parse_grid, default=(), help="tau of velocity histograms")
+    g.add_argument("--histogram-bins", type=int, default=80)
+    g.add_argument("--histogram-range", type=float, default=4.0, help="histogram of v/sqrt(T) on [-r, r]")
+    g.add_argument("--moments-tau", type=parse_grid, default=(), help="tau of the molecular-chaos moments")
+    g.add_argument("--final-state", action="store_true", help="store the final x and v (for --restart)")
+    p.add_argument("--out", required=True, help="output netCDF file (written atomically)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    return p
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog="granular-gas", description="Free cooling of a one-dimensional granular gas.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    _simulate_parser(sub)
+    return parser
+
+
+def _parameters(args):
+    kw = {
+        key: getattr(args, key)
+        for key in (
+            "n", "length", "alpha", "wall_alpha", "boundary", "v_max", "init", "seed", "tau_end", "t_end",
+            "max_events", "wall_time", "regularization", "t_c", "delta", "on_collapse", "record_tau",
+            "snapshot_tau", "histogram_tau", "histogram_bins", "histogram_range", "moments_tau", "final_state",
+        )
+    }
+    if args.restart:
+        from .output import open_run
+
+        try:
+            ds = open_run(args.restart)
+        except (OSError, ValueError) as err:
+            raise ParameterError(f"restart must be a readable netCDF file; got {args.restart!r} ({err})") from None
+        if "x_final" not in ds or "v_final" not in ds:
+            raise ParameterError(f"restart must name a file written with --final-state; {args.restart!r} has no x_final/v_final")
+        kw["x0"] = ds["x_final"].values
+        kw["v0"] = ds["v_final"].values
+        kw["n"] = None
+    return RunParameters(**kw)
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    if args.command == "simulate":
+        try:
+            params = _parameters(args)
+        except ParameterError as err:
+            print(f"granular-gas: error: {err}", file=sys.stderr)
+            return 2
+        from .output import write_netcdf
+        from .simulate import simulate
+
+        ds = simulate(params=params, progress=not args.quiet)
+        write_netcdf(ds, args.out)
+        if not args.quiet:
+            print(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}", file=sys.stderr)
+        return 0
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

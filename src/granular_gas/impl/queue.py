@@ -1,0 +1,233 @@
+"""Calendar (bucket) queue over the neighbour-pair event slots.
+
+Every slot (a neighbour pair, or an end grain with its wall) has at most one
+pending event, at time ``rec[s, T]`` (``inf`` for none); that array is the
+truth and the queue only helps find its minimum.
+
+Layout, chosen for cache lines rather than pointers:
+
+* bucket ``b`` (absolute index ``floor(t / width)``) of the current "year"
+  ``[cur, year_end)`` is the row ``rows[b & mask]``: one 64-byte line of
+  int32, ``row[0]`` the count and ``row[1:]`` up to 15 slot numbers;
+* entries are validated lazily: an entry is live if its slot's current time
+  still falls into the row's bucket, so rescheduling never searches for the
+  old entry, and rescheduling within a bucket costs nothing;
+* a full row spills into one shared list, scanned only while non-empty;
+* events beyond the year are not stored at all: when a year ends, one sweep
+  over the slot times (O(slots), once per about ``slots`` events) brings in
+  the next year's events.
+
+With a few events per bucket, a push, a pop and a reschedule are O(1) on
+average and touch one or two random cache lines (Brown, Commun. ACM 31, 1220
+(1988); Paul, J. Comput. Phys. 221, 615 (2007)).  The width is re-tuned from
+the measured occupancy.  It is scaled exactly with the clock when velocities
+are renormalised by a power of two, so bucket indices never change then.
+
+Ties (equal times) pop in increasing slot order, so runs are deterministic.
+"""
+
+import numpy as np
+
+from .jit import jit, jit_inline
+
+ROW = 16  # int32 per row: a count and 15 entries, one cache line
+T = 3  # column of the event time in the slot record (see engine.py)
+
+# int64 state array ``qs``
+Q_CUR = 0  # absolute index of the current bucket
+Q_YEAR_END = 1  # first absolute bucket index beyond the current year
+Q_NSPILL = 2  # entries in the spill list
+Q_NENTRIES = 3  # entries (live or stale) in the rows and the spill
+Q_NFINITE = 4  # slots with a pending event
+Q_EV_SINCE = 5  # pops since the last occupancy check
+Q_BK_SINCE = 6  # buckets stepped over since the last occupancy check
+Q_REBUILDS = 7  # width re-tunes and rebuilds
+Q_YEARS = 8  # years ended
+Q_NINT = 9
+# float64 state array ``qf``
+QF_WIDTH = 0
+QF_INV_WIDTH = 1
+QF_NFLOAT = 2
+
+# Re-tune the width when a bucket holds on average more than OCC_HIGH or
+# fewer than OCC_LOW events; aim for OCC_TARGET.  The check period is a
+# multiple of the slot count, so rebuilds (O(slots)) cost O(1) per event.
+OCC_TARGET = 3.0
+OCC_HIGH = 3.0 * OCC_TARGET
+OCC_LOW = 0.3 * OCC_TARGET
+# One row per this many slots: with about three events per bucket, a year
+# (all rows once) still spans a few events per slot, and the rows stay small
+# enough to share the cache with the slot records (measured in bench/).
+SLOTS_PER_BUCKET_ROW = 4
+# Prefetch the next bucket's records only where they would miss the cache.
+PREFETCH_ABOVE_SLOTS = 1 << 16
+MAX_RETUNE = 64.0
+# The width never falls below t_now * MIN_WIDTH_REL, so that bucket indices
+# stay far inside the int64 range.
+MIN_WIDTH_REL = 2.0**-50
+
+
+def allocate(n_slots):
+    """Rows, spill list and state of an empty queue for ``n_slots`` slots."""
+    m = 16
+    while m * SLOTS_PER_BUCKET_ROW < n_slots:
+        m *= 2
+    rows = np.zeros((m, ROW), dtype=np.int32)
+    spill = np.zeros(n_slots + 64, dtype=np.int32)
+    qs = np.zeros(Q_NINT, dtype=np.int64)
+    qf = np.zeros(QF_NFLOAT)
+    return rows, spill, qs, qf
+
+
+@jit_inline
+def bucket(t, cur, inv_width):
+    """Absolute bucket of time ``t`` as a float (never before ``cur``)."""
+    fb = np.floor(t * inv_width)
+    if fb < cur:
+        # round-off: an event is never earlier than now, so it is due now
+        fb = float(cur)
+    return fb
+
+
+@jit_inline
+def _push(s, b, rows, spill, qs):
+    """Add an entry for slot ``s`` to bucket ``b`` (of this year)."""
+    r = b & (rows.shape[0] - 1)
+    k = rows[r, 0]
+    if k < ROW - 1:
+        rows[r, k + 1] = s
+        rows[r, 0] = k + 1
+    else:
+        ns = qs[Q_NSPILL]
+        spill[ns] = s
+        qs[Q_NSPILL] = ns + 1
+    qs[Q_NENTRIES] += 1
+
+
+@jit
+def refill(rec, rows, spill, qs, qf):
+    """Empty the queue and refill this year from the slot times; O(slots + buckets)."""
+    m = rows.shape[0]
+    for r in range(m):
+        rows[r, 0] = 0
+    qs[Q_NSPILL] = 0
+    qs[Q_NENTRIES] = 0
+    cur = qs[Q_CUR]
+    qs[Q_YEAR_END] = cur + m
+    inv_w = qf[QF_INV_WIDTH]
+    nfinite = 0
+    for s in range(rec.shape[0]):
+        t = rec[s, T]
+        if t == np.inf:
+            continue
+        nfinite += 1
+        fb = bucket(t, cur, inv_w)
+        if fb < cur + m:
+            _push(s, np.int64(fb), rows, spill, qs)
+    qs[Q_NFINITE] = nfinite
+
+
+@jit
+def _rebuild(width, t_now, rec, rows, spill, qs, qf):
+    """Refill the queue with a new bucket ``width``, the year starting at ``t_now``."""
+    qs[Q_EV_SINCE] = 0
+    qs[Q_BK_SINCE] = 0
+    qf[QF_WIDTH] = width
+    qf[QF_INV_WIDTH] = 1.0 / width
+    qs[Q_CUR] = np.int64(np.floor(t_now / width))
+    refill(rec, rows, spill, qs, qf)
+
+
+@jit
+def _clamp_width(width, t_now):
+    lo = t_now * MIN_WIDTH_REL
+    if not (width > lo):
+        width = lo
+    if not (width > 0.0):
+        width = 2.0**-1000
+    return width
+
+
+@jit
+def estimate_width(t_now, rec):
+    """A width that puts about one of the earliest pending events in each bucket."""
+    ahead = rec[:, T][np.isfinite(rec[:, T])] - t_now
+    if ahead.shape[0] == 0:
+        return _clamp_width(1.0, t_now)
+    ahead = np.sort(ahead)
+    k = max(1, ahead.shape[0] // 8)
+    w = OCC_TARGET * ahead[k - 1] / k
+    if not (w > 0.0):
+        # the earliest events are all due now (for example overlapping grains)
+        w = ahead[-1] / ahead.shape[0]
+    return _clamp_width(w, t_now)
+
+
+@jit
+def rebuild(t_now, rec, rows, spill, qs, qf):
+    """(Re)build the queue with a width estimated from the pending events."""
+    qs[Q_REBUILDS] += 1
+    _rebuild(estimate_width(t_now, rec), t_now, rec, rows, spill, qs, qf)
+
+
+@jit
+def _new_year(t_now, rec, rows, spill, qs, qf):
+    """Start the next year: sweep the slot times for its events."""
+    qs[Q_YEARS] += 1
+    m = rows.shape[0]
+    old_end = qs[Q_YEAR_END]
+    cur = qs[Q_CUR]
+    new_end = cur + m
+    qs[Q_YEAR_END] = new_end
+    inv_w = qf[QF_INV_WIDTH]
+    for s in range(rec.shape[0]):
+        t = rec[s, T]
+        if t == np.inf:
+            continue
+        fb = bucket(t, cur, inv_w)
+        if old_end <= fb < new_end:
+            if qs[Q_NSPILL] >= spill.shape[0]:
+                refill(rec, rows, spill, qs, qf)
+                return
+            _push(s, np.int64(fb), rows, spill, qs)
+    if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
+        # every pending event lies beyond the new year as well: rather than
+        # stepping over (possibly very many) empty years, re-tune the width
+        rebuild(t_now, rec, rows, spill, qs, qf)
+
+
+@jit
+def _retune(t_now, rec, rows, spill, qs, qf):
+    """Re-tune the width from the occupancy measured since the last check."""
+    ev = qs[Q_EV_SINCE]
+    bk = qs[Q_BK_SINCE]
+    qs[Q_EV_SINCE] = 0
+    qs[Q_BK_SINCE] = 0
+    occ = ev / max(bk, 1)
+    if OCC_LOW <= occ <= OCC_HIGH:
+        return
+    factor = OCC_TARGET / occ if occ > 0.0 else MAX_RETUNE
+    factor = min(max(factor, 1.0 / MAX_RETUNE), MAX_RETUNE)
+    width = _clamp_width(qf[QF_WIDTH] * factor, t_now)
+    if width == qf[QF_WIDTH]:
+        # events at one instant (inelastic collapse) share a bucket whatever
+        # the width: nothing to gain
+        return
+    qs[Q_REBUILDS] += 1
+    _rebuild(width, t_now, rec, rows, spill, qs, qf)
+
+
+@jit
+def service(t_now, check_period, rec, rows, spill, qs, qf):
+    """The rare queue work the event loop leaves: re-tune, or start a new year.
+
+    Returns False if no event is pending at all.
+    """
+    if qs[Q_EV_SINCE] + qs[Q_BK_SINCE] >= check_period:
+        _retune(t_now, rec, rows, spill, qs, qf)
+        return qs[Q_NFINITE] > 0
+    if qs[Q_NFINITE] == 0:
+        return False
+    if qs[Q_CUR] >= qs[Q_YEAR_END] or qs[Q_NENTRIES] == 0:
+        _new_year(t_now, rec, rows, spill, qs, qf)
+    return True

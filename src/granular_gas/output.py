@@ -1,0 +1,195 @@
+"""Self-describing results: the run's Dataset and atomic netCDF4 files.
+
+Every variable carries ``units`` and ``long_name`` (reduced units: ``"1"``
+with the reduction in ``long_name``); global attributes carry the resolved
+parameters, their hash, the package version and the engine's metrics.
+netCDF files are not byte-reproducible for identical data: compare decoded
+contents (``xarray.testing``), never checksums.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import os
+import tempfile
+
+import numpy as np
+import xarray as xr
+
+from . import __version__, code_digest
+from .impl import engine as E
+from .impl import queue as Q
+
+UNIT_NOTE = "reduced units: grain mass 1, lengths in units of the line length's unit, velocities in units of v_max's unit"
+
+
+def _var(dims, data, long_name, units="1", **extra):
+    return (dims, np.asarray(data), {"long_name": long_name, "units": units, **extra})
+
+
+def _attr(value):
+    """A netCDF-storable attribute value."""
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (list, tuple)):
+        return json.dumps(list(value))
+    return value
+
+
+def describe(run):
+    """The Dataset of a finished :class:`granular_gas.simulate.Run`."""
+    p = run.p
+    data_vars = {}
+    coords = {}
+    rec = run.records
+    if rec["tau"]:
+        coords["tau"] = ("tau", np.asarray(rec["tau"]), {"long_name": "grain-grain collisions per grain, tau = 2N/n", "units": "1"})
+        ln_t = np.asarray(rec["ln_T"])
+        data_vars["ln_T"] = _var("tau", ln_t, "natural log of the granular temperature T = <v^2> (exact; use it where T underflows)")
+        data_vars["T"] = _var("tau", np.exp(ln_t), "granular temperature T = <v^2> (mean square velocity per grain; 0 where it underflows float64)")
+        data_vars["t"] = _var("tau", rec["t"], "physical time since the start", "1")
+        data_vars["wall_hits"] = _var("tau", np.asarray(rec["wall_hits"], dtype=np.int64), "wall collisions so far")
+        data_vars["zero_time_collisions"] = _var("tau", np.asarray(rec["zero_time"], dtype=np.int64), "events so far that took zero floating-point time")
+        data_vars["tc_elastic_collisions"] = _var("tau", np.asarray(rec["tc_elastic"], dtype=np.int64), "collisions so far made elastic by the TC model")
+        data_vars["cutoff_elastic_collisions"] = _var("tau", np.asarray(rec["cutoff_elastic"], dtype=np.int64), "collisions so far made elastic by the velocity cutoff")
+        data_vars["R"] = _var(
+            "tau", rec["R"],
+            "collision average of g^2/(4T) since the previous record (-d ln T/d tau = (1 - alpha^2) R without walls)",
+        )
+    if run.snapshots:
+        coords["snapshot_tau"] = ("snapshot_tau", np.asarray([s[0] for s in run.snapshots]), {"long_name": "tau of the snapshot", "units": "1"})
+        data_vars["x"] = _var(("snapshot_tau", "grain"), np.stack([s[1] for s in run.snapshots]), "grain position (on a ring folded into [0, L))")
+        data_vars["v"] = _var(("snapshot_tau", "grain"), np.stack([s[2] for s in run.snapshots]), "grain velocity")
+        data_vars["gap"] = _var(
+            ("snapshot_tau", "pair"), np.stack([s[3] for s in run.snapshots]),
+            "gap x[i+1] - x[i] between neighbours (on a ring the last is the gap across the seam)",
+        )
+    if run.histograms:
+        edges = run._histogram_edges()
+        coords["histogram_tau"] = ("histogram_tau", np.asarray([h[0] for h in run.histograms]), {"long_name": "tau of the histogram", "units": "1"})
+        coords["c"] = ("c", 0.5 * (edges[1:] + edges[:-1]), {"long_name": "scaled velocity v/sqrt(T), bin centre", "units": "1"})
+        coords["c_edge"] = ("c_edge", edges, {"long_name": "scaled velocity v/sqrt(T), bin edges", "units": "1"})
+        data_vars["histogram"] = _var(("histogram_tau", "c"), np.stack([h[2] for h in run.histograms]).astype(np.int64), "grains per bin of v/sqrt(T)")
+        data_vars["histogram_ln_T"] = _var("histogram_tau", [h[1] for h in run.histograms], "ln T at the histogram")
+        data_vars["histogram_below"] = _var("histogram_tau", np.asarray([h[3] for h in run.histograms], dtype=np.int64), "grains below the first bin")
+        data_vars["histogram_above"] = _var("histogram_tau", np.asarray([h[4] for h in run.histograms], dtype=np.int64), "grains above the last bin")
+    if run.moments:
+        m = np.asarray([mm[1:] for mm in run.moments])
+        coords["moments_tau"] = ("moments_tau", np.asarray([mm[0] for mm in run.moments]), {"long_name": "tau of the moments", "units": "1"})
+        data_vars["c2"] = _var("moments_tau", m[:, 0], "<c^2>, c = v/sqrt(T) (1 by construction)")
+        data_vars["c4"] = _var("moments_tau", m[:, 1], "<c^4> (kurtosis; 3 for a Gaussian, 1.8 for a uniform distribution)")
+        data_vars["g1"] = _var("moments_tau", m[:, 2], "<|c_i - c_j|> over all pairs of grains")
+        data_vars["g3"] = _var("moments_tau", m[:, 3], "<|c_i - c_j|^3> over all pairs of grains")
+        data_vars["chaos_rate"] = _var(
+            "moments_tau", m[:, 3] / (4.0 * np.where(m[:, 2] > 0, m[:, 2], 1.0)),
+            "molecular-chaos prediction of -d ln T/d tau / (1 - alpha^2) = <|g|^3>/(4 T <|g|>)",
+        )
+    if p.final_state:
+        xf = run._positions() if not run.ring else None
+        if run.ring:
+            xu = np.empty(run.n)
+            E.positions_at(run.ef[E.E_T_NOW], run.rec, run.n, p.length, True, xu)
+            xf = np.mod(xu, p.length)
+        data_vars["x_final"] = _var("grain", xf, "final grain position")
+        data_vars["v_final"] = _var("grain", np.ldexp(run.v, -run.k), "final grain velocity")
+
+    ds = xr.Dataset(data_vars=data_vars, coords=coords)
+    ds.attrs.update(_global_attributes(run))
+    return ds
+
+
+def _global_attributes(run):
+    p = run.p
+    n = run.n
+    ncoll = run.ncoll
+    nwall = int(run.es[E.E_NWALL])
+    ntc = int(run.es[E.E_NTC])
+    ncut = int(run.es[E.E_NCUT])
+    exact = float(np.dot(run.v, run.v))
+    final_fraction = math.ldexp(exact / run.sumv2_0, -2 * (run.k - run.k0)) if run.sumv2_0 > 0 else 0.0
+    ledger = abs(1.0 - final_fraction - run.lost_fraction) if run.sumv2_0 > 0 else 0.0
+    attrs = {
+        "Conventions": "CF-1.10",
+        "title": "Free cooling of a one-dimensional granular gas (event-driven simulation)",
+        "source": f"granular-gas {__version__}",
+        "code_digest": code_digest(),
+        "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} granular_gas.simulate",
+        "units_note": UNIT_NOTE,
+        "temperature_convention": "T = <v^2> (twice the kinetic energy per grain); Haff: T = T0 exp(-2 gamma tau)",
+        "parameters_hash": p.digest(),
+        "parameters_json": json.dumps(p.as_dict(), sort_keys=True),
+        "status": run.status,
+        "status_message": _status_message(run.status),
+        "collisions": ncoll,
+        "wall_hits": nwall,
+        "events": ncoll + nwall,
+        "final_tau": 2.0 * ncoll / n,
+        "final_ln_T": run.ln_temperature(exact),
+        "final_t": run.physical_time(),
+        "wall_time_s": run.run_seconds,
+        "collisions_per_second": (ncoll + nwall) / run.run_seconds if run.run_seconds > 0 else 0.0,
+        "zero_time_collisions": int(run.es[E.E_NZERO]),
+        "tc_elastic_collisions": ntc,
+        "cutoff_elastic_collisions": ncut,
+        "regularized_fraction": (ntc + ncut) / (ncoll + nwall) if ncoll + nwall else 0.0,
+        "renormalisations": run.renormalisations,
+        "queue_rebuilds": int(run.qs[Q.Q_REBUILDS]),
+        "energy_ledger_error": ledger,
+        "energy_ledger_epoch_error_max": run.ledger_epoch_max,
+        "energy_sum_drift_max": run.energy_drift_max,
+        "com_velocity_removed": run.com_removed,
+        "collapse_detected": int(run.collapse is not None),
+    }
+    if run.ring:
+        attrs["momentum_drift_max"] = run.momentum_drift_max
+    if run.collapse is not None:
+        c = run.collapse
+        attrs.update({
+            "collapse_tau": c["tau"],
+            "collapse_t": c["t"],
+            "collapse_first_grain": c["first_grain"],
+            "collapse_last_grain": c["last_grain"],
+            "collapse_grains": c["grains"],
+            "collapse_position": c["position"],
+            "zero_time_after_collapse": int(run.es[E.E_NZERO_AFTER]),
+            "zero_time_fraction_after_collapse": int(run.es[E.E_NZERO_AFTER]) / max(1, ncoll + nwall - int(run.es[E.E_COLLAPSE_N])),
+        })
+    for key, value in p.as_dict().items():
+        attrs[key] = _attr(value)
+    return attrs
+
+
+def _status_message(status):
+    from .simulate import STATUS_MESSAGES
+
+    return STATUS_MESSAGES.get(status, status)
+
+
+def write_netcdf(ds, path):
+    """Write ``ds`` to ``path`` atomically: a temporary file, then a rename.
+
+    A reader (or a crashed job) never sees a half-written file at ``path``.
+    """
+    path = os.fspath(path)
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=os.path.basename(path) + ".", suffix=".tmp", dir=directory)
+    os.close(fd)
+    try:
+        encoding = {name: {"zlib": True, "complevel": 4} for name in ds.data_vars if ds[name].ndim >= 1 and ds[name].size > 64}
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def open_run(path):
+    """Load a run file fully into memory (and close it)."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()

@@ -1,0 +1,420 @@
+"""Run the engine for one parameter set and return an ``xarray.Dataset``.
+
+The driver owns everything that is not the event loop: the initial state, the
+observation schedule, renormalisation, budgets, progress and the description
+of the result.  It calls the kernel :func:`impl.engine.advance` in chunks that
+end at the next observation point, so the kernel itself never records.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .impl import engine as E
+from .impl import queue as Q
+from .impl.observe import pair_moments
+from .params import ParameterError, RunParameters
+
+LN2 = math.log(2.0)
+
+# The temperature in internal units is kept in [2**-8, ~1]: renormalising is
+# exact (a power of two) and O(n), so doing it often costs nothing and keeps
+# the event rate in internal time, and with it the queue's bucket width, steady.
+RENORM_BELOW = 2.0**-8
+
+STATUS_MESSAGES = {
+    "tau_end": "reached tau_end",
+    "t_end": "reached t_end",
+    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; use regularization='tc' or 'cutoff', or on_collapse='continue')",
+    "no_more_collisions": "no collision will ever happen again (grains at rest or all receding)",
+    "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
+    "event_budget": "stopped after max_events events",
+    "wall_time": "stopped at the wall-clock budget wall_time",
+    "time_overflow": "physical time exceeded 1e300: the run stopped before it overflows",
+}
+
+
+def simulate(progress=False, **parameters):
+    """Simulate the free cooling of a 1D granular gas; return an ``xarray.Dataset``.
+
+    Keyword arguments are those of :class:`granular_gas.params.RunParameters`:
+
+    n, length, alpha, wall_alpha
+        Grains, line length L, grain-grain and wall restitution
+        (``wall_alpha`` defaults to ``alpha``); 0 < alpha <= 1.
+    v_max, init, seed
+        Initial velocities uniform in ``[-v_max, v_max]`` (``init='uniform'``,
+        the paper) or Gaussian with the same temperature ``v_max**2/3``
+        (``'gaussian'``); positions uniform on the line, sorted.  Draws come
+        from ``numpy.random.default_rng(seed)``: positions first, then velocities.
+    x0, v0
+        An explicit initial state instead (sorted positions in [0, L]); this
+        is also how a run restarts from a saved snapshot.
+    boundary
+        ``'walls'`` (reflecting ends, restitution ``wall_alpha``) or
+        ``'periodic'`` (a ring; the run is done in the centre-of-mass frame,
+        the removed mean velocity is the attribute ``com_velocity_removed``).
+    tau_end, t_end, max_events, wall_time
+        Stop at ``tau = 2N/n``, at physical time, after a number of events, or
+        after seconds of wall clock, whichever comes first.
+    regularization, t_c, delta, on_collapse, collapse_run
+        ``'tc'``: a collision is elastic if either grain collided less than
+        ``t_c`` (physical time) ago; ``'cutoff'``: elastic if the relative
+        speed is below ``delta``.  An inelastic collapse (a grain in
+        ``collapse_run`` consecutive zero-time collisions) stops the run
+        (``on_collapse='stop'``) or is recorded and passed (``'continue'``).
+    record_tau, snapshot_tau, histogram_tau, moments_tau
+        tau grids at which to record the temperature series, full snapshots
+        (x, v, gaps), velocity histograms of ``v / sqrt(T)`` with
+        ``histogram_bins`` bins on ``[-histogram_range, histogram_range]``, and
+        the distribution moments of the molecular-chaos test.
+    final_state
+        Also store the final positions and velocities (for restarts).
+
+    Raises :class:`~granular_gas.params.ParameterError` before any work if a
+    parameter is out of range.
+    """
+    params = parameters.pop("params", None)
+    if params is None:
+        try:
+            params = RunParameters(**parameters)
+        except TypeError as err:
+            raise ParameterError(str(err)) from None
+    elif parameters:
+        raise ParameterError("give either params=RunParameters(...) or keyword parameters, not both")
+    return Run(params, progress=progress).execute()
+
+
+def initial_state(params):
+    """Positions and velocities at t = 0 (physical units), and the removed mean velocity."""
+    if params.x0 is not None:
+        x = np.array(params.x0, dtype=float)
+        v = np.array(params.v0, dtype=float)
+    else:
+        rng = np.random.default_rng(params.seed)
+        x = np.sort(rng.uniform(0.0, params.length, params.n))
+        if params.init == "uniform":
+            v = rng.uniform(-params.v_max, params.v_max, params.n)
+        else:
+            v = rng.normal(0.0, params.v_max / math.sqrt(3.0), params.n)
+    com = 0.0
+    if params.boundary == "periodic":
+        com = float(np.mean(v))
+        v = v - com
+    return x, v, com
+
+
+class Run:
+    """The mutable state of one simulation and its recorded observables."""
+
+    def __init__(self, params: RunParameters, progress=False):
+        self.p = params
+        self.progress = progress
+        self.n = params.n
+        self.ring = params.boundary == "periodic"
+        x, v, self.com_removed = initial_state(params)
+        n = self.n
+
+        # internal velocity scale: a power of two that brings max|v| into [0.5, 1)
+        vmax = float(np.max(np.abs(v))) if n else 0.0
+        k0 = -math.frexp(vmax)[1] if vmax > 0 else 0
+        n_slots = n if self.ring else n + 1
+        self.rec = np.zeros((n_slots, 4))
+        self.rec[:n, E.X] = x
+        self.rec[:n, E.V] = np.ldexp(v, k0)
+        self.rec[:, E.T] = np.inf
+        self.cold = np.zeros((n, 4))
+        self.cold[:, E.C_TCOLL] = -np.inf
+        self.cold[:, E.C_ZLAST] = -np.inf
+        self.rows, self.spill, self.qs, self.qf = Q.allocate(n_slots)
+        self.ef = np.zeros(E.E_NFLOAT)
+        self.es = np.zeros(E.E_NINT, dtype=np.int64)
+        self.es[E.E_K] = k0
+        self.k0 = k0
+        self.pf = np.zeros(E.P_NFLOAT)
+        self.pf[E.P_ALPHA] = params.alpha
+        self.pf[E.P_WALL_ALPHA] = params.wall_alpha
+        self.pf[E.P_LENGTH] = params.length
+        self.pf[E.P_RENORM_BELOW] = RENORM_BELOW
+        self.pk = np.zeros(E.P_NINT, dtype=np.int64)
+        self.pk[E.P_BOUNDARY] = E.RING if self.ring else E.WALLS
+        self.pk[E.P_REG] = {"none": E.REG_NONE, "tc": E.REG_TC, "cutoff": E.REG_CUTOFF}[params.regularization]
+        self.pk[E.P_COLLAPSE_RUN] = params.collapse_run
+        self.pk[E.P_CHECK_PERIOD] = max(4096, 2 * n_slots)
+
+        sumv2 = float(np.dot(self.v, self.v))
+        self.ef[E.E_SUMV2] = sumv2
+        self.ef[E.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
+        self.ef[E.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
+        self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
+        self.epoch_start = sumv2
+        self.lost_fraction = 0.0  # energy lost so far, in units of the initial energy
+        self.ledger_epoch_max = 0.0
+        self.energy_drift_max = 0.0
+        self.momentum_drift_max = 0.0
+        self.renormalisations = 0
+
+        self._reschedule()
+        self.records = {key: [] for key in ("tau", "ln_T", "t", "wall_hits", "zero_time", "tc_elastic", "cutoff_elastic", "R")}
+        self.snapshots = []
+        self.histograms = []
+        self.moments = []
+        self.collapse = None
+        self.status = None
+        self.events = 0
+        self.run_seconds = 0.0
+
+    # -- helpers ---------------------------------------------------------
+    @property
+    def k(self):
+        return int(self.es[E.E_K])
+
+    @property
+    def v(self):
+        """Internal velocities (a view)."""
+        return self.rec[: self.n, E.V]
+
+    @property
+    def ncoll(self):
+        return int(self.es[E.E_NCOLL])
+
+    def tau(self):
+        return 2.0 * self.ncoll / self.n
+
+    def ln_temperature(self, sumv2=None):
+        s = self.ef[E.E_SUMV2] if sumv2 is None else sumv2
+        if s <= 0:
+            return -np.inf
+        return math.log(s / self.n) - 2.0 * self.k * LN2
+
+    def physical_time(self, t_int=None):
+        return math.ldexp(self.ef[E.E_T_NOW] if t_int is None else t_int, self.k)
+
+    def _reschedule(self):
+        t = self.ef[E.E_T_NOW]
+        E.schedule_all(t, self.rec, self.pf, self.pk)
+        Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
+
+    def _advance(self, n_target, budget, t_stop):
+        return E.advance(
+            self.rec, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es, self.pf, self.pk,
+            n_target, budget, t_stop,
+        )
+
+    def _close_epoch(self):
+        """Check the energy ledger of the epoch since the last renormalisation."""
+        exact = float(np.dot(self.v, self.v))
+        inc = self.ef[E.E_SUMV2]
+        loss = self.ef[E.E_LOSS]
+        if self.epoch_start > 0:
+            err = abs(self.epoch_start - exact - loss) / self.epoch_start
+            self.ledger_epoch_max = max(self.ledger_epoch_max, err)
+        if exact > 0:
+            self.energy_drift_max = max(self.energy_drift_max, abs(inc - exact) / exact)
+        scale = -2 * (self.k - self.k0)
+        self.lost_fraction += math.ldexp(loss / self.sumv2_0, scale) if self.sumv2_0 > 0 else 0.0
+        self.ef[E.E_SUMV2] = exact
+        self.ef[E.E_LOSS] = 0.0
+        return exact
+
+    def _momentum_drift(self):
+        total = float(np.sum(np.abs(self.v)))
+        drift = abs(float(np.sum(self.v))) / total if total > 0 else 0.0
+        self.momentum_drift_max = max(self.momentum_drift_max, drift)
+
+    def _renormalise(self):
+        exact = self._close_epoch()
+        if self.ring:
+            # momentum is conserved, so its round-off drift would be scaled up
+            # by every renormalisation while the thermal speeds are not: remove it
+            self._momentum_drift()
+            E.shift_velocities(float(np.mean(self.v)), self.ef[E.E_T_NOW], self.rec, self.n)
+            exact = float(np.dot(self.v, self.v))
+            self.ef[E.E_SUMV2] = exact
+        k = int(round(-0.5 * math.log2(exact / self.n)))
+        E.renormalise(k, self.rec, self.cold, self.qf, self.ef, self.es)
+        if self.ring:
+            self._reschedule()
+        self.epoch_start = self.ef[E.E_SUMV2]
+        self.renormalisations += 1
+
+    # -- observations ----------------------------------------------------
+    def _observe(self, n_now, wanted):
+        tau = 2.0 * n_now / self.n
+        if "record" in wanted:
+            r = self.records
+            r["tau"].append(tau)
+            r["ln_T"].append(self.ln_temperature())
+            r["t"].append(self.physical_time())
+            r["wall_hits"].append(int(self.es[E.E_NWALL]))
+            r["zero_time"].append(int(self.es[E.E_NZERO]))
+            r["tc_elastic"].append(int(self.es[E.E_NTC]))
+            r["cutoff_elastic"].append(int(self.es[E.E_NCUT]))
+            count = int(self.es[E.E_R_COUNT])
+            r["R"].append(self.ef[E.E_R_ACC] / (4.0 * count) if count else 0.0)
+            self.ef[E.E_R_ACC] = 0.0
+            self.es[E.E_R_COUNT] = 0
+        if "snapshot" in wanted:
+            self.snapshots.append((tau, *self._snapshot()))
+        if "histogram" in wanted or "moments" in wanted:
+            c = self._scaled_velocities()
+            if "histogram" in wanted:
+                edges = self._histogram_edges()
+                counts, _ = np.histogram(c, bins=edges)
+                below = int(np.sum(c < edges[0]))
+                above = int(np.sum(c > edges[-1]))
+                self.histograms.append((tau, self.ln_temperature(), counts, below, above))
+            if "moments" in wanted:
+                g1, g3 = pair_moments(c)
+                self.moments.append((tau, float(np.mean(c**2)), float(np.mean(c**4)), g1, g3))
+
+    def _histogram_edges(self):
+        r = self.p.histogram_range
+        return np.linspace(-r, r, self.p.histogram_bins + 1)
+
+    def _scaled_velocities(self):
+        """v / sqrt(T) with the exact current temperature."""
+        t_int = float(np.dot(self.v, self.v)) / self.n
+        if t_int <= 0:
+            return np.zeros(self.n)
+        return self.v / math.sqrt(t_int)
+
+    def _positions(self):
+        out = np.empty(self.n)
+        E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, self.ring, out)
+        if self.ring:
+            out = np.mod(out, self.p.length)
+            out = np.sort(out)  # the seam may have moved
+        return out
+
+    def _snapshot(self):
+        x = self._positions()
+        v = np.ldexp(self.v, -self.k)
+        if self.ring:
+            # keep grain identity: positions unwrapped in index order
+            xu = np.empty(self.n)
+            E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, True, xu)
+            gap = np.empty(self.n)
+            gap[:-1] = np.diff(xu)
+            gap[-1] = xu[0] + self.p.length - xu[-1]
+            x = np.mod(xu, self.p.length)
+        else:
+            gap = np.diff(x)
+        return x, v, np.maximum(gap, 0.0)
+
+    def _collapse_cluster(self, grain):
+        """The contiguous grains around ``grain`` that sit at one point."""
+        xu = np.empty(self.n)
+        E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, self.ring, xu)
+        tol = 1e-12 * self.p.length / self.n
+        lo = grain
+        while lo > 0 and xu[lo] - xu[lo - 1] <= tol:
+            lo -= 1
+        hi = grain
+        while hi < self.n - 1 and xu[hi + 1] - xu[hi] <= tol:
+            hi += 1
+        return lo, hi, float(xu[grain])
+
+    # -- the run ---------------------------------------------------------
+    def _schedule(self):
+        """Sorted observation points: N -> set of what to record there."""
+        p = self.p
+        plan = {}
+
+        def to_n(tau):
+            return int(math.ceil(tau * self.n / 2.0 - 1e-9))
+
+        for kind, grid in (("record", p.record_tau), ("snapshot", p.snapshot_tau), ("histogram", p.histogram_tau), ("moments", p.moments_tau)):
+            for tau in grid:
+                plan.setdefault(to_n(tau), set()).add(kind)
+        n_end = to_n(p.tau_end) if p.tau_end is not None else np.iinfo(np.int64).max
+        return plan, n_end
+
+    def execute(self):
+        p = self.p
+        plan, n_end = self._schedule()
+        points = sorted(plan)
+        next_point = 0
+        start = time.perf_counter()
+        last_report = start
+        chunk = 1 << 16
+        t_stop_phys = p.t_end if p.t_end is not None else np.inf
+        max_events = p.max_events if p.max_events is not None else np.iinfo(np.int64).max
+
+        if p.tau_end is not None and p.t_end is None and self.n == 1 and p.tau_end > 0:
+            self.status = "tau_unreachable"
+        while self.status is None:
+            n_now = self.ncoll
+            while next_point < len(points) and points[next_point] <= n_now:
+                if points[next_point] == n_now:
+                    self._observe(n_now, plan[points[next_point]])
+                next_point += 1
+            if n_now >= n_end:
+                self.status = "tau_end"
+                break
+            if self.events >= max_events:
+                self.status = "event_budget"
+                break
+            if self.ef[E.E_SUMV2] <= 0.0:
+                self.status = "no_more_collisions"
+                break
+            target = min(points[next_point] if next_point < len(points) else n_end, n_end)
+            budget = int(min(chunk, max_events - self.events))
+            t_stop = math.ldexp(t_stop_phys, -self.k) if np.isfinite(t_stop_phys) else np.inf
+            before = int(self.es[E.E_NCOLL] + self.es[E.E_NWALL])
+            c0 = time.perf_counter()
+            status = self._advance(target, budget, t_stop)
+            elapsed = time.perf_counter() - c0
+            self.events += int(self.es[E.E_NCOLL] + self.es[E.E_NWALL]) - before
+            if status == E.ST_BUDGET and elapsed < 0.1:
+                chunk = min(chunk * 2, 1 << 26)
+            if status == E.ST_RENORM:
+                self._renormalise()
+            elif status == E.ST_TIME:
+                E.sync_positions(t_stop, self.rec, self.n)
+                self.ef[E.E_T_NOW] = t_stop
+                self.status = "t_end"
+            elif status == E.ST_COLLAPSE:
+                self._record_collapse()
+                if p.on_collapse == "stop":
+                    self.status = "collapsed"
+            elif status == E.ST_NO_EVENTS:
+                self.status = "no_more_collisions"
+            now = time.perf_counter()
+            if self.physical_time() > 1e300:
+                self.status = "time_overflow"
+            elif p.wall_time is not None and now - start >= p.wall_time and self.status is None:
+                self.status = "wall_time"
+            if self.progress and now - last_report > 2.0:
+                last_report = now
+                rate = self.events / max(now - start, 1e-9)
+                print(f"granular-gas: tau={self.tau():.4g} ln T={self.ln_temperature():.6g} collisions/s={rate:.3g}", file=sys.stderr, flush=True)
+        self.run_seconds = time.perf_counter() - start
+        self._close_epoch()
+        if self.ring:
+            self._momentum_drift()
+        return self._dataset()
+
+    def _record_collapse(self):
+        grain = int(self.es[E.E_COLLAPSE_GRAIN])
+        lo, hi, where = self._collapse_cluster(grain)
+        self.collapse = {
+            "tau": 2.0 * int(self.es[E.E_COLLAPSE_N]) / self.n,
+            "t": self.physical_time(self.ef[E.E_COLLAPSE_T]),
+            "first_grain": lo,
+            "last_grain": hi,
+            "grains": hi - lo + 1,
+            "position": where,
+        }
+
+    # -- the result ------------------------------------------------------
+    def _dataset(self):
+        from .output import describe
+
+        return describe(self)
