@@ -7,8 +7,7 @@ import granular_gas as gg
 @pytest.fixture(scope="session", autouse=True)
 def _compile_once():
     """Compile the kernels once per session, so no test pays the JIT alone."""
-    gg.simulate(n=8, length=8.0, alpha=0.9, tau_end=2, record_tau=[0, 1], snapshot_tau=[1], histogram_tau=[1], moments_tau=[1])
-    gg.simulate(n=8, length=8.0, alpha=0.9, tau_end=2, boundary="periodic", regularization="tc", t_c=1e-9)
+    gg.warm_up()
 
 
 def three_grain_collisions(alpha, v=(1, 0, -1), left_first=True, limit=100_000):

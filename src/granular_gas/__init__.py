@@ -34,8 +34,19 @@ def code_digest():
     return h.hexdigest()[:16]
 
 
+from .driver import simulate  # noqa: E402
 from .output import open_run, write_netcdf  # noqa: E402
 from .params import ParameterError, RunParameters  # noqa: E402
-from .simulate import simulate  # noqa: E402
 
-__all__ = ["simulate", "write_netcdf", "open_run", "RunParameters", "ParameterError", "code_digest", "__version__"]
+
+def warm_up():
+    """Compile (or load from numba's cache) every kernel, in this process.
+
+    Run it once before starting parallel jobs, so that they only read the
+    on-disk cache and never race to write it.
+    """
+    simulate(n=8, length=8.0, alpha=0.9, tau_end=2, record_tau=[0, 1], snapshot_tau=[1], histogram_tau=[1], moments_tau=[1], final_state=True)
+    simulate(n=8, length=8.0, alpha=0.9, tau_end=2, boundary="periodic", regularization="tc", t_c=1e-9)
+
+
+__all__ = ["simulate", "write_netcdf", "open_run", "warm_up", "RunParameters", "ParameterError", "code_digest", "__version__"]

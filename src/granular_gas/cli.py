@@ -120,7 +120,7 @@ def main(argv=None):
             print(f"granular-gas: error: {err}", file=sys.stderr)
             return 2
         from .output import write_netcdf
-        from .simulate import simulate
+        from .driver import simulate
 
         ds = simulate(params=params, progress=not args.quiet)
         write_netcdf(ds, args.out)

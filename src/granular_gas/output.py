@@ -41,7 +41,7 @@ def _attr(value):
 
 
 def describe(run):
-    """The Dataset of a finished :class:`granular_gas.simulate.Run`."""
+    """The Dataset of a finished :class:`granular_gas.driver.Run`."""
     p = run.p
     data_vars = {}
     coords = {}
@@ -51,7 +51,8 @@ def describe(run):
         ln_t = np.asarray(rec["ln_T"])
         data_vars["ln_T"] = _var("tau", ln_t, "natural log of the granular temperature T = <v^2> (exact; use it where T underflows)")
         data_vars["T"] = _var("tau", np.exp(ln_t), "granular temperature T = <v^2> (mean square velocity per grain; 0 where it underflows float64)")
-        data_vars["t"] = _var("tau", rec["t"], "physical time since the start", "1")
+        data_vars["t"] = _var("tau", rec["t"], "physical time since the start (inf beyond 1.8e308: use ln_t)")
+        data_vars["ln_t"] = _var("tau", rec["ln_t"], "natural log of the physical time (exact at any magnitude; -inf at t = 0)")
         data_vars["wall_hits"] = _var("tau", np.asarray(rec["wall_hits"], dtype=np.int64), "wall collisions so far")
         data_vars["zero_time_collisions"] = _var("tau", np.asarray(rec["zero_time"], dtype=np.int64), "events so far that took zero floating-point time")
         data_vars["tc_elastic_collisions"] = _var("tau", np.asarray(rec["tc_elastic"], dtype=np.int64), "collisions so far made elastic by the TC model")
@@ -130,6 +131,7 @@ def _global_attributes(run):
         "final_tau": 2.0 * ncoll / n,
         "final_ln_T": run.ln_temperature(exact),
         "final_t": run.physical_time(),
+        "final_ln_t": run.ln_time(),
         "wall_time_s": run.run_seconds,
         "collisions_per_second": (ncoll + nwall) / run.run_seconds if run.run_seconds > 0 else 0.0,
         "zero_time_collisions": int(run.es[E.E_NZERO]),
@@ -151,6 +153,7 @@ def _global_attributes(run):
         attrs.update({
             "collapse_tau": c["tau"],
             "collapse_t": c["t"],
+            "collapse_ln_t": c["ln_t"],
             "collapse_first_grain": c["first_grain"],
             "collapse_last_grain": c["last_grain"],
             "collapse_grains": c["grains"],
@@ -164,7 +167,7 @@ def _global_attributes(run):
 
 
 def _status_message(status):
-    from .simulate import STATUS_MESSAGES
+    from .driver import STATUS_MESSAGES
 
     return STATUS_MESSAGES.get(status, status)
 

@@ -4,9 +4,11 @@
 powers of two, monotone rounding of ``a - b`` and ``a + b``) to make the
 velocity renormalisation bit-transparent and collisions never re-approach.
 
-numba's on-disk cache is opt-in through ``GRANULAR_GAS_NUMBA_CACHE=1``: it
-races when several processes compile at once (numba issues 4807, 10128), so
-the workflow warms it in a single job before the parallel ones start.
+numba's on-disk cache is on (``GRANULAR_GAS_NUMBA_CACHE=0`` turns it off):
+compiling the event loop takes several seconds, loading it a fraction of one.
+The cache races when several processes compile at once (numba issues 4807,
+10128), so the workflow warms it in a single job before the parallel ones
+start (``granular_gas.warm_up``).
 ``NUMBA_DISABLE_JIT=1`` runs everything as plain Python (slow, but readable
 tracebacks and coverage).
 """
@@ -15,7 +17,7 @@ import os
 
 import numba
 
-CACHE = os.environ.get("GRANULAR_GAS_NUMBA_CACHE", "0") == "1"
+CACHE = os.environ.get("GRANULAR_GAS_NUMBA_CACHE", "1") == "1"
 
 _OPTIONS = dict(nogil=True, fastmath=False, boundscheck=False, error_model="numpy", cache=CACHE)
 

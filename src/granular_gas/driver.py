@@ -36,7 +36,6 @@ STATUS_MESSAGES = {
     "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
     "event_budget": "stopped after max_events events",
     "wall_time": "stopped at the wall-clock budget wall_time",
-    "time_overflow": "physical time exceeded 1e300: the run stopped before it overflows",
 }
 
 
@@ -161,7 +160,7 @@ class Run:
         self.renormalisations = 0
 
         self._reschedule()
-        self.records = {key: [] for key in ("tau", "ln_T", "t", "wall_hits", "zero_time", "tc_elastic", "cutoff_elastic", "R")}
+        self.records = {key: [] for key in ("tau", "ln_T", "t", "ln_t", "wall_hits", "zero_time", "tc_elastic", "cutoff_elastic", "R")}
         self.snapshots = []
         self.histograms = []
         self.moments = []
@@ -194,7 +193,17 @@ class Run:
         return math.log(s / self.n) - 2.0 * self.k * LN2
 
     def physical_time(self, t_int=None):
-        return math.ldexp(self.ef[E.E_T_NOW] if t_int is None else t_int, self.k)
+        """Physical time (inf beyond the float range: see ln_time)."""
+        t = self.ef[E.E_T_NOW] if t_int is None else t_int
+        try:
+            return math.ldexp(t, self.k)
+        except OverflowError:
+            return math.inf
+
+    def ln_time(self, t_int=None):
+        """Natural log of the physical time, exact at any magnitude (-inf at t = 0)."""
+        t = self.ef[E.E_T_NOW] if t_int is None else t_int
+        return math.log(t) + self.k * LN2 if t > 0 else -math.inf
 
     def _reschedule(self):
         t = self.ef[E.E_T_NOW]
@@ -230,6 +239,9 @@ class Run:
 
     def _renormalise(self):
         exact = self._close_epoch()
+        if exact <= 0.0:
+            self.status = "no_more_collisions"  # every grain is at rest
+            return
         if self.ring:
             # momentum is conserved, so its round-off drift would be scaled up
             # by every renormalisation while the thermal speeds are not: remove it
@@ -252,6 +264,7 @@ class Run:
             r["tau"].append(tau)
             r["ln_T"].append(self.ln_temperature())
             r["t"].append(self.physical_time())
+            r["ln_t"].append(self.ln_time())
             r["wall_hits"].append(int(self.es[E.E_NWALL]))
             r["zero_time"].append(int(self.es[E.E_NZERO]))
             r["tc_elastic"].append(int(self.es[E.E_NTC]))
@@ -361,9 +374,6 @@ class Run:
             if self.events >= max_events:
                 self.status = "event_budget"
                 break
-            if self.ef[E.E_SUMV2] <= 0.0:
-                self.status = "no_more_collisions"
-                break
             target = min(points[next_point] if next_point < len(points) else n_end, n_end)
             budget = int(min(chunk, max_events - self.events))
             t_stop = math.ldexp(t_stop_phys, -self.k) if np.isfinite(t_stop_phys) else np.inf
@@ -387,9 +397,7 @@ class Run:
             elif status == E.ST_NO_EVENTS:
                 self.status = "no_more_collisions"
             now = time.perf_counter()
-            if self.physical_time() > 1e300:
-                self.status = "time_overflow"
-            elif p.wall_time is not None and now - start >= p.wall_time and self.status is None:
+            if p.wall_time is not None and now - start >= p.wall_time and self.status is None:
                 self.status = "wall_time"
             if self.progress and now - last_report > 2.0:
                 last_report = now
@@ -407,6 +415,7 @@ class Run:
         self.collapse = {
             "tau": 2.0 * int(self.es[E.E_COLLAPSE_N]) / self.n,
             "t": self.physical_time(self.ef[E.E_COLLAPSE_T]),
+            "ln_t": self.ln_time(self.ef[E.E_COLLAPSE_T]),
             "first_grain": lo,
             "last_grain": hi,
             "grains": hi - lo + 1,

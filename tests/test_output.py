@@ -1,0 +1,94 @@
+"""Self-describing, atomic netCDF output and the command line."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import granular_gas as gg
+from conftest import assert_decoded_equal
+
+
+@pytest.fixture(scope="module")
+def run():
+    return gg.simulate(
+        n=200, length=200.0, alpha=0.9, tau_end=10, record_tau=np.arange(0, 10.5, 0.5), snapshot_tau=[5, 10],
+        histogram_tau=[0, 10], moments_tau=[0, 10], final_state=True, seed=2,
+    )
+
+
+def test_every_variable_has_units_and_long_name(run):
+    for name, var in {**run.data_vars, **run.coords}.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name
+
+
+def test_global_attributes_describe_the_run(run):
+    a = run.attrs
+    for key in ("Conventions", "title", "source", "history", "parameters_hash", "parameters_json", "seed", "status",
+                "collisions", "wall_hits", "wall_time_s", "collisions_per_second", "zero_time_collisions",
+                "tc_elastic_collisions", "cutoff_elastic_collisions", "collapse_detected", "code_digest"):
+        assert key in a, key
+    params = json.loads(a["parameters_json"])
+    assert params["alpha"] == 0.9 and params["wall_alpha"] == 0.9 and params["n"] == 200
+    assert a["parameters_hash"] == gg.RunParameters(**{k: v for k, v in params.items() if k not in ("x0", "v0")}).digest()
+
+
+def test_observables_are_consistent(run):
+    assert run.x.shape == (2, 200) and run.gap.shape == (2, 199)
+    np.testing.assert_allclose(run.gap.values, np.diff(run.x.values, axis=1), atol=1e-12)
+    assert np.all(run.gap.values >= 0)
+    # histogram counts plus the tails are all the grains
+    total = run.histogram.sum("c") + run.histogram_below + run.histogram_above
+    assert np.all(total.values == 200)
+    # the uniform start: kurtosis 1.8 up to sampling error, <c^2> = 1
+    assert abs(float(run.c4[0]) - 1.8) < 0.15
+    np.testing.assert_allclose(run.c2.values, 1.0, rtol=1e-12)
+    # ln T at the snapshot equals ln <v^2> of the snapshot
+    for k, tau in enumerate(run.snapshot_tau.values):
+        assert np.isclose(float(run.ln_T.sel(tau=tau)), np.log(np.mean(run.v.values[k] ** 2)), rtol=1e-10)
+
+
+def test_netcdf_round_trip(run, tmp_path):
+    path = tmp_path / "run.nc"
+    gg.write_netcdf(run, path)
+    assert_decoded_equal(gg.open_run(path), run, ignore_attrs=())
+    assert [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+
+
+def test_failed_write_leaves_nothing(tmp_path):
+    ds = xr.Dataset({"bad": ("x", np.array([object(), object()]))})
+    with pytest.raises(Exception):
+        gg.write_netcdf(ds, tmp_path / "bad.nc")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_only_what_was_asked_is_recorded():
+    ds = gg.simulate(n=50, length=50.0, tau_end=2, snapshot_tau=[2])
+    assert set(ds.data_vars) == {"x", "v", "gap"}
+    ds = gg.simulate(n=50, length=50.0, tau_end=2, record_tau=[0, 2])
+    assert "x" not in ds and "histogram" not in ds and "ln_T" in ds
+
+
+def test_cli_writes_the_same_run(tmp_path):
+    out = tmp_path / "cli.nc"
+    cmd = [sys.executable, "-m", "granular_gas.cli", "simulate", "--n", "100", "--length", "100", "--alpha", "0.9",
+           "--tau-end", "5", "--record-tau", "0:5:1", "--seed", "4", "--out", str(out), "--final-state"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    ref = gg.simulate(n=100, length=100.0, alpha=0.9, tau_end=5, record_tau=[0, 1, 2, 3, 4, 5], seed=4, final_state=True)
+    assert_decoded_equal(gg.open_run(out), ref, ignore_attrs=("history", "wall_time_s", "collisions_per_second", "code_digest"))
+    # and restarts from it
+    out2 = tmp_path / "restart.nc"
+    proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", "simulate", "--restart", str(out), "--length", "100",
+                           "--tau-end", "1", "--record-tau", "0,1", "--out", str(out2), "--quiet"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert np.isclose(float(gg.open_run(out2).ln_T[0]), float(ref.ln_T[-1]), rtol=1e-12)
+
+
+def test_cli_help():
+    proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", "simulate", "--help"], capture_output=True, text=True)
+    assert proc.returncode == 0 and "--tau-end" in proc.stdout

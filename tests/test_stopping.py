@@ -1,0 +1,63 @@
+"""Every run ends, with a status a user can read."""
+
+import numpy as np
+import pytest
+
+import granular_gas as gg
+from granular_gas.driver import STATUS_MESSAGES
+
+
+def test_single_grain_cannot_advance_tau():
+    ds = gg.simulate(n=1, length=10.0, tau_end=5)
+    assert ds.attrs["status"] == "tau_unreachable"
+    assert "single grain" in ds.attrs["status_message"]
+
+
+def test_single_grain_bounces_until_t_end():
+    # walls at t = 5, 15, ..., 95: ten hits, the last one exactly at t_end
+    ds = gg.simulate(x0=[5.0], v0=[1.0], length=10.0, wall_alpha=1.0, t_end=95.0, final_state=True)
+    assert ds.attrs["status"] == "t_end" and ds.attrs["wall_hits"] == 10
+    assert ds.x_final.values.tolist() == [0.0]
+
+
+def test_grains_at_rest():
+    ds = gg.simulate(n=10, length=10.0, v_max=0.0, tau_end=5)
+    assert ds.attrs["status"] == "no_more_collisions"
+
+
+def test_two_grains_on_a_ring_meet_on_both_sides():
+    # receding at speed 2 on a ring of circumference 10: they meet across the
+    # seam after a gap of 9, then again after 10 (elastic: velocities swap)
+    ds = gg.simulate(x0=[1.0, 2.0], v0=[-1.0, 1.0], length=10.0, boundary="periodic", alpha=1.0, tau_end=3, record_tau=[0, 1, 2, 3])
+    assert ds.attrs["status"] == "tau_end"
+    np.testing.assert_allclose(ds.t.values, [0.0, 4.5, 9.5, 14.5], rtol=1e-14)
+
+
+def test_event_budget():
+    ds = gg.simulate(n=100, length=100.0, tau_end=1e9, max_events=1000)
+    assert ds.attrs["status"] == "event_budget" and ds.attrs["events"] == 1000
+
+
+def test_wall_clock_budget():
+    ds = gg.simulate(n=1000, length=1000.0, alpha=0.99, tau_end=1e9, wall_time=0.3)
+    assert ds.attrs["status"] == "wall_time"
+    assert ds.attrs["wall_time_s"] < 3.0
+
+
+def test_t_end_stops_at_that_time():
+    ds = gg.simulate(n=100, length=100.0, t_end=7.5, final_state=True)
+    assert ds.attrs["status"] == "t_end" and ds.attrs["final_t"] == 7.5
+
+
+def test_statuses_have_messages():
+    for status in ("tau_end", "t_end", "collapsed", "no_more_collisions", "tau_unreachable", "event_budget", "wall_time"):
+        assert status in STATUS_MESSAGES
+
+
+def test_paper_figure6_case_collapses_without_regularisation():
+    # n = 1000, L = 10^4, alpha = 0.9: a reference engine saw collapse near
+    # tau = 51-57; the run must stop there with a report, not freeze
+    ds = gg.simulate(n=1000, length=1e4, alpha=0.9, tau_end=200, seed=0)
+    assert ds.attrs["status"] == "collapsed"
+    assert 30 < ds.attrs["collapse_tau"] < 120
+    assert ds.attrs["collapse_grains"] >= 2
