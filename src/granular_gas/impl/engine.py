@@ -101,6 +101,13 @@ _ST_REFILL = 7  # internal: the queue's spill list is full (see queue.refill)
 
 
 @jit_inline
+def _u(i):
+    """An index as unsigned: numba then skips the negative-index wraparound
+    (three instructions per array access in the event loop)."""
+    return np.uint64(i)
+
+
+@jit_inline
 def pair_time(t, xa, va, tla, xb, vb, tlb):
     """Time at which grain a (left) meets grain b (right), seen from ``t``; scalars only.
 
@@ -246,38 +253,39 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
         tb = np.inf
         while True:
             r = cur & mask
-            k = rows[r, 0]
+            k = rows[_u(r), 0]
             if prefetch:
                 # ask now for the records the next bucket will read
                 r1 = (cur + 1) & mask
-                for j in range(1, rows[r1, 0] + 1):
-                    prefetch_row(rec, rows[r1, j])
+                for j in range(1, rows[_u(r1), 0] + 1):
+                    prefetch_row(rec, rows[_u(r1), j])
             w = 1
             lim = float(cur + 1)
             for j in range(1, k + 1):
-                e = rows[r, j]
-                te = rec[e, T]
+                e = rows[_u(r), j]
+                te = rec[_u(e), T]
                 # live: the slot's time still falls into this bucket, i.e.
                 # floor(te / width) <= cur (inf is never live)
                 if te * inv_w < lim:
-                    rows[r, w] = e
+                    if w != j:
+                        rows[_u(r), w] = e  # compact over the stale entries
                     w += 1
                     if te < tb or (te == tb and e < s):
                         s = e
                         tb = te
-            rows[r, 0] = w - 1
+            rows[_u(r), 0] = w - 1
             nentries -= k + 1 - w
             if nspill > 0:
                 w = 0
                 for j in range(nspill):
-                    e = spill[j]
-                    te = rec[e, T]
+                    e = spill[_u(j)]
+                    te = rec[_u(e), T]
                     if te == np.inf:
                         continue
                     fb = Q.bucket(te, cur, inv_w)
                     if fb >= year_end:
                         continue  # beyond the year: the year-end sweep finds it
-                    spill[w] = e
+                    spill[_u(w)] = e
                     w += 1
                     if fb == cur and (te < tb or (te == tb and e < s)):
                         s = e
@@ -293,7 +301,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
         if s < 0:
             status = _ST_QUEUE
             break
-        t = rec[s, T]
+        t = rec[_u(s), T]
         if t > t_stop:
             status = ST_TIME
             break
@@ -306,23 +314,23 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             # an end grain hits its wall
             a = 0 if s == 0 else n - 1
             b = a
-            vi = rec[a, V]
-            tl_a = rec[a, TL]
+            vi = rec[_u(a), V]
+            tl_a = rec[_u(a), TL]
             tl_b = tl_a
             elastic = False
             if reg == REG_TC:
-                elastic = t - cold[a, C_TCOLL] < tc_int
-                cold[a, C_TCOLL] = t
+                elastic = t - cold[_u(a), C_TCOLL] < tc_int
+                cold[_u(a), C_TCOLL] = t
                 if elastic:
                     ntc += 1
             elif reg == REG_CUTOFF:
                 elastic = abs(vi) < delta_int
                 if elastic:
                     ncut += 1
-            rec[a, X] = 0.0 if s == 0 else length
-            rec[a, TL] = t
+            rec[_u(a), X] = 0.0 if s == 0 else length
+            rec[_u(a), TL] = t
             nv = -vi if elastic else -wall_alpha * vi
-            rec[a, V] = nv
+            rec[_u(a), V] = nv
             if not elastic:
                 dl = wall_loss_coef * vi * vi
                 loss += dl
@@ -341,21 +349,21 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 a = s - 1
                 b = s
                 shift = 0.0
-            va = rec[a, V]
-            vb = rec[b, V]
-            tl_a = rec[a, TL]
-            tl_b = rec[b, TL]
+            va = rec[_u(a), V]
+            vb = rec[_u(b), V]
+            tl_a = rec[_u(a), TL]
+            tl_b = rec[_u(b), TL]
             g = va - vb
-            xc = 0.5 * ((rec[a, X] + va * (t - tl_a)) + (rec[b, X] + shift + vb * (t - tl_b)))
-            rec[a, X] = xc
-            rec[b, X] = xc - shift
-            rec[a, TL] = t
-            rec[b, TL] = t
+            xc = 0.5 * ((rec[_u(a), X] + va * (t - tl_a)) + (rec[_u(b), X] + shift + vb * (t - tl_b)))
+            rec[_u(a), X] = xc
+            rec[_u(b), X] = xc - shift
+            rec[_u(a), TL] = t
+            rec[_u(b), TL] = t
             elastic = False
             if reg == REG_TC:
-                elastic = (t - cold[a, C_TCOLL] < tc_int) or (t - cold[b, C_TCOLL] < tc_int)
-                cold[a, C_TCOLL] = t
-                cold[b, C_TCOLL] = t
+                elastic = (t - cold[_u(a), C_TCOLL] < tc_int) or (t - cold[_u(b), C_TCOLL] < tc_int)
+                cold[_u(a), C_TCOLL] = t
+                cold[_u(b), C_TCOLL] = t
                 if elastic:
                     ntc += 1
             elif reg == REG_CUTOFF:
@@ -364,15 +372,15 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                     ncut += 1
             if elastic or alpha == 1.0:
                 # equal masses exchange velocities: exact, no round-off
-                rec[a, V] = vb
-                rec[b, V] = va
+                rec[_u(a), V] = vb
+                rec[_u(b), V] = va
             else:
                 c = 0.5 * (va + vb)
                 h = 0.5 * alpha * g
                 nva = c - h
                 nvb = c + h
-                rec[a, V] = nva
-                rec[b, V] = nvb
+                rec[_u(a), V] = nva
+                rec[_u(b), V] = nvb
                 # the relative speed fell below the resolution of the pair's
                 # velocities: in floating point the two grains now move as one
                 merged = nva == nvb
@@ -398,17 +406,17 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 u = u1 if k == 1 else u2
                 if u == 0:
                     if ring:
-                        tn = pair_time(t, rec[n - 1, X], rec[n - 1, V], rec[n - 1, TL], rec[0, X] + length, rec[0, V], rec[0, TL])
+                        tn = pair_time(t, rec[_u(n - 1), X], rec[_u(n - 1), V], rec[_u(n - 1), TL], rec[0, X] + length, rec[0, V], rec[0, TL])
                     else:
                         tn = wall_time(t, rec[0, X], rec[0, V], rec[0, TL], 0.0)
                 elif u == n:
-                    tn = wall_time(t, rec[n - 1, X], rec[n - 1, V], rec[n - 1, TL], length)
+                    tn = wall_time(t, rec[_u(n - 1), X], rec[_u(n - 1), V], rec[_u(n - 1), TL], length)
                 else:
-                    tn = pair_time(t, rec[u - 1, X], rec[u - 1, V], rec[u - 1, TL], rec[u, X], rec[u, V], rec[u, TL])
-            old = rec[u, T]
+                    tn = pair_time(t, rec[_u(u - 1), X], rec[_u(u - 1), V], rec[_u(u - 1), TL], rec[_u(u), X], rec[_u(u), V], rec[_u(u), TL])
+            old = rec[_u(u), T]
             if tn == old:
                 continue
-            rec[u, T] = tn
+            rec[_u(u), T] = tn
             fin_old = old != np.inf
             fin_new = tn != np.inf
             if fin_new != fin_old:
@@ -421,13 +429,13 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             if fin_old and Q.bucket(old, cur, inv_w) == fb:
                 continue  # the old entry, in the same bucket, stays live
             rr = np.int64(fb) & mask
-            kk = rows[rr, 0]
+            kk = rows[_u(rr), 0]
             if kk < Q.ROW - 1:
-                rows[rr, kk + 1] = u
-                rows[rr, 0] = kk + 1
+                rows[_u(rr), kk + 1] = u
+                rows[_u(rr), 0] = kk + 1
                 nentries += 1
             elif nspill < spill_cap:
-                spill[nspill] = u
+                spill[_u(nspill)] = u
                 nspill += 1
                 nentries += 1
             else:
@@ -443,20 +451,20 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 nzero_after += 1
             run_a = 0.0
             start = float(ncoll)
-            if cold[a, C_ZLAST] == tl_a:
-                run_a = cold[a, C_ZRUN]
-                start = min(start, cold[a, C_ZSTART])
+            if cold[_u(a), C_ZLAST] == tl_a:
+                run_a = cold[_u(a), C_ZRUN]
+                start = min(start, cold[_u(a), C_ZSTART])
             run_b = 0.0
-            if cold[b, C_ZLAST] == tl_b:
-                run_b = cold[b, C_ZRUN]
-                start = min(start, cold[b, C_ZSTART])
+            if cold[_u(b), C_ZLAST] == tl_b:
+                run_b = cold[_u(b), C_ZRUN]
+                start = min(start, cold[_u(b), C_ZSTART])
             z = max(run_a, run_b) + 1.0
-            cold[a, C_ZRUN] = z
-            cold[a, C_ZSTART] = start
-            cold[a, C_ZLAST] = t
-            cold[b, C_ZRUN] = z
-            cold[b, C_ZSTART] = start
-            cold[b, C_ZLAST] = t
+            cold[_u(a), C_ZRUN] = z
+            cold[_u(a), C_ZSTART] = start
+            cold[_u(a), C_ZLAST] = t
+            cold[_u(b), C_ZRUN] = z
+            cold[_u(b), C_ZSTART] = start
+            cold[_u(b), C_ZLAST] = t
             if (merged or z >= zmax) and not collapsed:
                 collapsed = 1
                 es[E_COLLAPSE_N] = np.int64(start)
