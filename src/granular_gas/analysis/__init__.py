@@ -1,0 +1,1 @@
+"""Analysis of run files: ensembles over seeds, Haff fits, clusters, distributions."""

@@ -1,0 +1,69 @@
+"""The temperature series of one (n, alpha) point over its seeds."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from ..output import open_run
+
+
+def temperature_series(paths):
+    """Per-seed and ensemble statistics of ln T(tau) for runs that differ only by seed.
+
+    Runs that stopped early (at a collapse) are shorter; ``count`` says how
+    many seeds reached each tau, and the statistics at a tau use those seeds
+    only.  Per-seed values past a run's end are missing (netCDF fill value).
+    """
+    runs = [open_run(p) for p in paths]
+    if not runs:
+        raise ValueError("temperature_series needs at least one run")
+    longest = max(runs, key=lambda r: r.sizes.get("tau", 0))
+    tau = longest["tau"].values
+    seeds = np.array([int(r.attrs["seed"]) for r in runs])
+    ln_t = np.full((len(runs), tau.size), np.nan)
+    ln_time = np.full((len(runs), tau.size), np.nan)
+    for k, r in enumerate(runs):
+        m = r.sizes["tau"]
+        if not np.array_equal(r["tau"].values, tau[:m]):
+            raise ValueError(f"runs of one point must share their tau grid; {paths[k]} differs")
+        ln_t[k, :m] = r["ln_T"].values
+        ln_time[k, :m] = r["ln_t"].values
+    count = np.sum(np.isfinite(ln_t), axis=0)
+    ok = count > 0
+    mean = np.full(tau.size, np.nan)
+    sd = np.zeros(tau.size)
+    mean[ok] = np.nanmean(ln_t[:, ok], axis=0)
+    multi = count > 1
+    sd[multi] = np.nanstd(ln_t[:, multi], axis=0, ddof=1)
+    rel = np.exp(ln_t - ln_t[:, :1])  # T/T0 per seed
+    ref = runs[0]
+    collapsed = np.array([int(r.attrs["collapse_detected"]) for r in runs])
+    onset = np.array([float(r.attrs.get("collapse_tau", np.nan)) for r in runs])
+    ds = xr.Dataset(
+        {
+            "ln_T_seed": (("seed", "tau"), ln_t, {"long_name": "ln T per seed (missing past the run's end)", "units": "1"}),
+            "ln_t_seed": (("seed", "tau"), ln_time, {"long_name": "ln of physical time per seed", "units": "1"}),
+            "ln_T_mean": ("tau", mean, {"long_name": "mean over seeds of ln T", "units": "1"}),
+            "ln_T_sd": ("tau", sd, {"long_name": "standard deviation over seeds of ln T", "units": "1"}),
+            "T_rel_mean": ("tau", np.nanmean(rel, axis=0), {"long_name": "mean over seeds of T/T0", "units": "1"}),
+            "T_rel_sd": ("tau", np.where(multi, np.nanstd(rel, axis=0, ddof=1) if len(runs) > 1 else 0.0, 0.0), {"long_name": "standard deviation over seeds of T/T0", "units": "1"}),
+            "count": ("tau", count.astype(np.int64), {"long_name": "seeds whose run reached tau", "units": "1"}),
+            "collapsed": ("seed", collapsed.astype(np.int64), {"long_name": "1 if the run stopped at an inelastic collapse", "units": "1"}),
+            "collapse_tau": ("seed", onset, {"long_name": "tau of the collapse onset (missing: no collapse)", "units": "1"}),
+            "stop_tau": ("seed", np.array([float(r.attrs["final_tau"]) for r in runs]), {"long_name": "tau at the end of the run", "units": "1"}),
+            "regularized_fraction": ("seed", np.array([float(r.attrs["regularized_fraction"]) for r in runs]), {"long_name": "fraction of collisions made elastic", "units": "1"}),
+            "wall_time_s": ("seed", np.array([float(r.attrs["wall_time_s"]) for r in runs]), {"long_name": "engine wall time", "units": "s"}),
+        },
+        coords={
+            "tau": ("tau", tau, {"long_name": "collisions per grain", "units": "1"}),
+            "seed": ("seed", seeds, {"long_name": "random seed", "units": "1"}),
+        },
+    )
+    for key in ("n", "length", "alpha", "wall_alpha", "boundary", "init", "regularization", "t_c", "delta", "tau_end"):
+        ds.attrs[key] = ref.attrs[key]
+    ds.attrs["parameters_json"] = ref.attrs["parameters_json"]
+    ds.attrs["runs"] = json.dumps([str(p) for p in paths])
+    return ds

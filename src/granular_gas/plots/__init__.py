@@ -1,0 +1,1 @@
+"""Figures of the paper (and beyond), one function each; no computation here."""

@@ -1,0 +1,56 @@
+"""Shared look of the figures, and atomic saving."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+RC = {
+    "figure.dpi": 100,
+    "savefig.dpi": 150,
+    "font.size": 9,
+    "axes.titlesize": 9,
+    "axes.labelsize": 9,
+    "legend.fontsize": 7.5,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+}
+
+
+def colours(k, cmap="viridis"):
+    """``k`` colours from a perceptually uniform map (ends trimmed)."""
+    m = plt.get_cmap(cmap)
+    if k == 1:
+        return [m(0.35)]
+    return [m(0.1 + 0.75 * i / (k - 1)) for i in range(k)]
+
+
+def figure(*args, **kw):
+    with plt.rc_context(RC):
+        return plt.subplots(*args, **kw)
+
+
+def save(fig, paths):
+    """Save to every path (PNG, PDF...) via a temporary name and a rename."""
+    for path in paths:
+        path = os.fspath(path)
+        os.makedirs(os.path.dirname(os.path.abspath(path)) or ".", exist_ok=True)
+        root, ext = os.path.splitext(path)
+        fd, tmp = tempfile.mkstemp(prefix=os.path.basename(root) + ".", suffix=ext, dir=os.path.dirname(os.path.abspath(path)))
+        os.close(fd)
+        try:
+            with plt.rc_context(RC):
+                fig.savefig(tmp, bbox_inches="tight", metadata={"CreationDate": None} if ext == ".pdf" else None)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+            raise
+    plt.close(fig)

@@ -1,0 +1,139 @@
+"""From the workflow's config to runs: which (n, alpha, seed) an ensemble holds,
+the parameters of each run, and where its file lives.
+
+An *ensemble* is a named family of runs sharing everything but (n, alpha,
+seed).  Scenes (figures, tables) name the ensemble they read, so two scenes
+that need the same runs (figures 2 and 3, say) share the files.  The run
+file's path holds exactly the varying values, ``runs/{ensemble}/n~{n}/
+alpha~{alpha}/seed~{seed}.nc``, in the style of Snakemake's Paramspace.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import math
+import pathlib
+
+import numpy as np
+
+# which source files each kind of rule depends on (for Snakemake's params)
+ENGINE_FILES = ("impl/*.py", "driver.py", "params.py", "output.py", "__init__.py")
+ANALYSIS_FILES = ("analysis/*.py", "workflow.py")
+PLOT_FILES = ("plots/*.py",)
+
+
+@functools.lru_cache(maxsize=None)
+def source_digest(patterns):
+    """A hash of the package's source files matching ``patterns``.
+
+    Snakemake reruns a job when its params change, but it cannot see modules
+    that a rule's script imports; the rules therefore carry this digest as a
+    parameter: a change of the engine reruns the simulations, a change of the
+    plotting code only the figures.
+    """
+    root = pathlib.Path(__file__).parent
+    h = hashlib.sha256()
+    for pattern in patterns:
+        for path in sorted(root.glob(pattern)):
+            h.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def engine_digest():
+    return source_digest(ENGINE_FILES)
+
+
+def analysis_digest():
+    return source_digest(ANALYSIS_FILES)
+
+
+def plot_digest():
+    return source_digest(PLOT_FILES)
+
+
+def fmt(value):
+    """The canonical text of a wildcard value (``0.9``, ``1000``)."""
+    if isinstance(value, (int, np.integer)) or (isinstance(value, float) and value.is_integer() and abs(value) >= 1):
+        return str(int(value))
+    return repr(float(value))
+
+
+def seeds_for(ens, n):
+    """Seeds of one (n, alpha) point: enough for ``grains_per_point`` grains in all."""
+    count = max(int(ens["min_seeds"]), math.ceil(int(ens["grains_per_point"]) / int(n)))
+    return list(range(int(ens.get("first_seed", 0)), int(ens.get("first_seed", 0)) + count))
+
+
+def points(ens):
+    """Every (n, alpha) of an ensemble, in config order."""
+    return [(int(n), float(a)) for n in ens["n"] for a in ens["alpha"]]
+
+
+def runs(ens):
+    """Every (n, alpha, seed) of an ensemble."""
+    return [(n, a, s) for n, a in points(ens) for s in seeds_for(ens, n)]
+
+
+def tau_end(ens, alpha):
+    """End of the runs: a fixed tau, or a number of Haff times 1/(1 - alpha^2)."""
+    if ens.get("tau_end") is not None:
+        return float(ens["tau_end"])
+    if alpha == 1.0:
+        raise ValueError("haff_times needs alpha < 1; give tau_end for alpha = 1")
+    return float(ens["haff_times"]) / (1.0 - alpha * alpha)
+
+
+def _grid(spec, end):
+    if spec is None:
+        return []
+    if isinstance(spec, dict):
+        if "points" in spec:
+            return np.linspace(0.0, end, int(spec["points"])).tolist()
+        step = float(spec["step"])
+        return np.arange(0.0, end + 0.5 * step, step).tolist()
+    return [float(t) for t in spec]  # beyond tau_end: RunParameters says so
+
+
+def run_parameters(ens, n, alpha, seed):
+    """Keyword arguments of :func:`granular_gas.simulate` for one run of ``ens``."""
+    n = int(n)
+    alpha = float(alpha)
+    end = tau_end(ens, alpha)
+    rec = ens.get("record", {}) or {}
+    kw = dict(
+        n=n,
+        length=float(ens["length_per_grain"]) * n,
+        alpha=alpha,
+        boundary=ens["boundary"],
+        init=ens["init"],
+        seed=int(seed),
+        tau_end=end,
+        regularization=ens.get("regularization", "none"),
+        on_collapse=ens.get("on_collapse", "stop"),
+        record_tau=_grid(rec.get("temperature"), end),
+        snapshot_tau=_grid(rec.get("snapshot"), end),
+        histogram_tau=_grid(rec.get("histogram"), end),
+        moments_tau=_grid(rec.get("moments"), end),
+    )
+    if ens.get("wall_alpha") is not None:
+        kw["wall_alpha"] = float(ens["wall_alpha"])
+    if kw["regularization"] == "tc":
+        kw["t_c"] = float(ens["t_c"])
+    elif kw["regularization"] == "cutoff":
+        kw["delta"] = float(ens["delta"])
+    if "histogram_bins" in rec:
+        kw["histogram_bins"] = int(rec["histogram_bins"])
+    if "histogram_range" in rec:
+        kw["histogram_range"] = float(rec["histogram_range"])
+    if ens.get("max_events") is not None:
+        kw["max_events"] = int(ens["max_events"])
+    return kw
+
+
+def run_path(outdir, ensemble, n, alpha, seed):
+    return f"{outdir}/runs/{ensemble}/n~{fmt(n)}/alpha~{fmt(alpha)}/seed~{seed}.nc"
+
+
+def series_path(outdir, ensemble, n, alpha):
+    return f"{outdir}/series/{ensemble}/n~{fmt(n)}/alpha~{fmt(alpha)}.nc"

@@ -1,0 +1,110 @@
+# Configuration checks and every helper and input function of the rules.
+import granular_gas.workflow as gw
+from granular_gas.params import ParameterError, RunParameters
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+
+validate(config, "../schemas/config.schema.yaml")
+
+OUT = config["outdir"]
+ENGINE = gw.engine_digest()
+ANALYSIS = gw.analysis_digest()
+PLOTS = gw.plot_digest()
+STYLE = config["figures"].get("style", {})
+
+
+def ensemble(name):
+    return config["ensembles"][name]
+
+
+def _check_config():
+    """What the schema cannot say: cross-references, and every run's parameters."""
+    names = set(config["ensembles"])
+    refs = {
+        "haff_fit.ensemble": config["haff_fit"]["ensemble"],
+        "figures.temperature.ensemble": config["figures"]["temperature"]["ensemble"],
+        "figures.clusters.ensemble": config["figures"]["clusters"]["ensemble"],
+        "figures.velocity.ensemble": config["figures"]["velocity"]["ensemble"],
+    }
+    for key, name in refs.items():
+        if name not in names:
+            raise WorkflowError(f"config: {key} must name an ensemble ({', '.join(sorted(names))}); got {name!r}")
+    t = config["figures"]["temperature"]
+    if t["n"] not in ensemble(t["ensemble"])["n"]:
+        raise WorkflowError(f"config: figures.temperature.n must be one of ensembles.{t['ensemble']}.n {ensemble(t['ensemble'])['n']}; got {t['n']}")
+    c = config["figures"]["clusters"]
+    ens = ensemble(c["ensemble"])
+    if "snapshot" not in ens.get("record", {}):
+        raise WorkflowError(f"config: ensembles.{c['ensemble']}.record.snapshot must be set for figure 6")
+    if c["seed"] not in gw.seeds_for(ens, ens["n"][0]):
+        raise WorkflowError(f"config: figures.clusters.seed must be one of the ensemble's seeds; got {c['seed']}")
+    if "histogram" not in ensemble(config["figures"]["velocity"]["ensemble"]).get("record", {}):
+        raise WorkflowError("config: the figure-7 ensemble must record histograms (record.histogram)")
+    if "temperature" not in ensemble(config["haff_fit"]["ensemble"]).get("record", {}):
+        raise WorkflowError("config: the Haff-fit ensemble must record the temperature (record.temperature)")
+    # every run's parameters, through the engine's own validation, before any job
+    for name, ens in config["ensembles"].items():
+        for n, alpha in gw.points(ens):
+            try:
+                if ens.get("haff_times") is not None and alpha == 1.0:
+                    raise ParameterError("alpha must be < 1 with haff_times (give tau_end instead)")
+                RunParameters(**gw.run_parameters(ens, n, alpha, 0))
+            except ParameterError as err:
+                raise WorkflowError(f"config: ensembles.{name} (n={n}, alpha={alpha}): {err}")
+
+
+_check_config()
+
+
+wildcard_constraints:
+    n=r"\d+",
+    alpha=r"[0-9.e+-]+",
+    seed=r"\d+",
+    ensemble=r"[A-Za-z0-9_-]+",
+
+
+def run_params(wildcards):
+    return gw.run_parameters(ensemble(wildcards.ensemble), int(wildcards.n), float(wildcards.alpha), int(wildcards.seed))
+
+
+def seed_runs(wildcards):
+    ens = ensemble(wildcards.ensemble)
+    n, alpha = int(wildcards.n), float(wildcards.alpha)
+    return [gw.run_path(OUT, wildcards.ensemble, n, alpha, s) for s in gw.seeds_for(ens, n)]
+
+
+def ensemble_series(name, n=None):
+    ens = ensemble(name)
+    return [gw.series_path(OUT, name, pn, pa) for pn, pa in gw.points(ens) if n is None or pn == n]
+
+
+def ensemble_runs(name):
+    return [gw.run_path(OUT, name, n, a, s) for n, a, s in gw.runs(ensemble(name))]
+
+
+def run_mem_mb(wildcards, attempt):
+    """Memory of one run: the interpreter plus about 200 bytes per grain
+    (bench/bench_engine.py measures ~105 MB at n = 10^6), doubled on a retry."""
+    return int(400 + 2e-4 * run_params(wildcards)["n"]) * attempt
+
+
+def run_runtime(wildcards, attempt):
+    """Minutes for one run: at least 5, and 4 times the collisions at 10^7/s."""
+    p = run_params(wildcards)
+    return int(5 + 4 * p["n"] * p["tau_end"] / 2 / 1e7 / 60) * attempt
+
+
+def benchmarks():
+    return [f"{OUT}/benchmarks/simulate/{name}/n~{gw.fmt(n)}/alpha~{gw.fmt(a)}/seed~{s}.tsv" for name in config["ensembles"] for n, a, s in gw.runs(ensemble(name))]
+
+
+FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
+
+
+def all_targets(wildcards):
+    targets = [f"{OUT}/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")]
+    targets += [f"{OUT}/tables/haff_fits.csv", f"{OUT}/tables/k_vs_n.csv", f"{OUT}/tables/clusters.csv", f"{OUT}/summary.json"]
+    if config.get("publish"):
+        targets.append(f"{OUT}/published.flag")
+    return targets

@@ -1,0 +1,34 @@
+# The numbers quoted in the README and captions, and the committed gallery.
+
+
+rule summary:
+    input:
+        k=rules.k_regression.output[0],
+        fits=rules.haff_fits.output[0],
+        clusters=rules.clusters.output[0],
+        velocity=rules.velocity.output[0],
+        benchmarks=benchmarks(),
+    output:
+        report(f"{OUT}/summary.json", caption="../report/summary.rst", category="Tables"),
+    log:
+        f"{OUT}/logs/summary.log",
+    params:
+        analysis=ANALYSIS,
+    script:
+        "../scripts/summary.py"
+
+
+rule publish:
+    # refreshes docs/figures/*.png and the README's results block (publish: true)
+    input:
+        figures=[f"{OUT}/figures/{f}.png" for f in FIGURES],
+        summary=rules.summary.output[0],
+    output:
+        flag=f"{OUT}/published.flag",
+    log:
+        f"{OUT}/logs/publish.log",
+    params:
+        gallery="docs/figures",
+        readme="README.md",
+    script:
+        "../scripts/publish.py"
