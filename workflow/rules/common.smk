@@ -8,6 +8,7 @@ from snakemake.utils import validate
 validate(config, "../schemas/config.schema.yaml")
 
 OUT = config["outdir"]
+ENV = "../envs/granular-gas.yaml"  # for --use-conda; relative to the rule files
 ENGINE = gw.engine_digest()
 ANALYSIS = gw.analysis_digest()
 PLOTS = gw.plot_digest()

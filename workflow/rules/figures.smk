@@ -12,6 +12,8 @@ rule fig2_temperature:
     params:
         style=STYLE,
         plots=PLOTS,
+    conda:
+        ENV
     script:
         "../scripts/fig_temperature.py"
 
@@ -28,6 +30,8 @@ rule fig3_log_temperature:
     params:
         style=STYLE,
         plots=PLOTS,
+    conda:
+        ENV
     script:
         "../scripts/fig_temperature.py"
 
@@ -44,6 +48,8 @@ rule fig4_haff_fit:
     params:
         style=STYLE,
         plots=PLOTS,
+    conda:
+        ENV
     script:
         "../scripts/fig_haff.py"
 
@@ -59,6 +65,8 @@ rule fig5_k_vs_n:
     params:
         style=STYLE,
         plots=PLOTS,
+    conda:
+        ENV
     script:
         "../scripts/fig_k.py"
 
@@ -74,6 +82,8 @@ rule clusters:
         gap_fraction=config["figures"]["clusters"]["gap_fraction"],
         min_grains=config["figures"]["clusters"]["min_grains"],
         analysis=ANALYSIS,
+    conda:
+        ENV
     script:
         "../scripts/clusters.py"
 
@@ -97,6 +107,8 @@ rule fig6_clusters:
         seed=config["figures"]["clusters"]["seed"],
         style=STYLE,
         plots=PLOTS,
+    conda:
+        ENV
     script:
         "../scripts/fig_clusters.py"
 
@@ -110,6 +122,8 @@ rule velocity:
         f"{OUT}/logs/velocity.log",
     params:
         analysis=ANALYSIS,
+    conda:
+        ENV
     script:
         "../scripts/velocity.py"
 
@@ -125,5 +139,7 @@ rule fig7_velocity_distributions:
     params:
         style=STYLE,
         plots=PLOTS,
+    conda:
+        ENV
     script:
         "../scripts/fig_velocity.py"

@@ -17,6 +17,8 @@ rule haff_fits:
         collapse_margin=config["haff_fit"]["collapse_margin"],
         min_points=config["haff_fit"]["min_points"],
         analysis=ANALYSIS,
+    conda:
+        ENV
     script:
         "../scripts/haff_fits.py"
 
@@ -34,5 +36,7 @@ rule k_regression:
         f"{OUT}/logs/k_regression.log",
     params:
         analysis=ANALYSIS,
+    conda:
+        ENV
     script:
         "../scripts/k_regression.py"

@@ -14,6 +14,8 @@ rule summary:
         f"{OUT}/logs/summary.log",
     params:
         analysis=ANALYSIS,
+    conda:
+        ENV
     script:
         "../scripts/summary.py"
 
@@ -30,5 +32,7 @@ rule publish:
     params:
         gallery="docs/figures",
         readme="README.md",
+    conda:
+        ENV
     script:
         "../scripts/publish.py"

@@ -10,6 +10,8 @@ rule warm_up:
         f"{OUT}/logs/warm_up.log",
     params:
         engine=ENGINE,
+    conda:
+        ENV
     script:
         "../scripts/warm_up.py"
 
@@ -30,6 +32,8 @@ rule simulate:
     resources:
         mem_mb=run_mem_mb,
         runtime=run_runtime,
+    conda:
+        ENV
     script:
         "../scripts/simulate.py"
 
@@ -43,5 +47,7 @@ rule series:
         f"{OUT}/logs/series/{{ensemble}}/n~{{n}}/alpha~{{alpha}}.log",
     params:
         analysis=ANALYSIS,
+    conda:
+        ENV
     script:
         "../scripts/series.py"

@@ -164,10 +164,11 @@ def velocity_distributions(pooled, outputs, regularization_note, style=None):
         ax.set_xlabel("v / √T")
     for ax in axes[:, 0]:
         ax.set_ylabel("P")
+    height = 1.7 * rows + 1.0
     fig.suptitle(
         f"Figure 7: velocity distributions; α = {float(pooled.attrs['alpha']):g}, n = {int(pooled.attrs['n'])}, "
         f"L = {float(pooled.attrs['length']):g}; dashed: Gaussian of the same variance\n{regularization_note}",
-        fontsize=8,
+        fontsize=8, y=1 - 0.05 / height, va="top",
     )
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.5 / (1.7 * rows + 1.0)))
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / height))
     save(fig, outputs)

@@ -1,0 +1,188 @@
+"""The Snakemake workflow, for real, on the quick preset in a temporary copy.
+
+One end-to-end run, then dry runs (``snakemake -n``) after each kind of change
+to check that exactly what depends on it would rerun.
+"""
+
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+pytestmark = pytest.mark.workflow
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def _copy_workflow(dst):
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / name, dst / name)
+    shutil.copytree(ROOT / "workflow", dst / "workflow")
+    # the package's sources too, so a test can edit them (first on PYTHONPATH)
+    shutil.copytree(ROOT / "src", dst / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+
+
+def _env(wd):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(wd / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    return env
+
+
+def snakemake(wd, *args, check=True):
+    cmd = SNAKEMAKE + ["--cores", "2", "--configfile", "quick.yaml", *args]
+    proc = subprocess.run(cmd, cwd=wd, env=_env(wd), capture_output=True, text=True, timeout=600)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
+def planned(wd):
+    """Jobs a dry run would run, as {rule: count}."""
+    out = snakemake(wd, "-n").stdout
+    if "Nothing to be done" in out:
+        return {}
+    table = out.split("Job stats:")[1].split("total")[0]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}
+
+
+def edit_quick(wd, change):
+    path = wd / "quick.yaml"
+    cfg = yaml.safe_load(path.read_text())
+    change(cfg)
+    path.write_text(yaml.safe_dump(cfg))
+
+
+@pytest.fixture(scope="module")
+def done(tmp_path_factory):
+    """A temporary copy of the workflow after one full run of the quick preset."""
+    wd = tmp_path_factory.mktemp("wf")
+    _copy_workflow(wd)
+    quick = yaml.safe_load((ROOT / "workflow/presets/quick.yaml").read_text())
+    quick["outdir"] = "out"
+    (wd / "quick.yaml").write_text(yaml.safe_dump(quick))
+    snakemake(wd)
+    return wd
+
+
+FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
+
+
+def test_quick_preset_runs_end_to_end(done):
+    for f in FIGURES:
+        for ext in ("png", "pdf"):
+            assert (done / "out" / "figures" / f"{f}.{ext}").stat().st_size > 1000
+    k = (done / "out" / "tables" / "k_vs_n.csv").read_text().splitlines()
+    assert k[0].startswith("n,k,k_se")
+    assert len(k) == 1 + 3  # one row per n of the preset
+    # the simulate rule recorded its time and memory
+    bench = list((done / "out" / "benchmarks" / "simulate").rglob("*.tsv"))
+    assert len(bench) == sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))
+    assert "max_rss" in bench[0].read_text()
+
+
+def test_second_run_does_nothing(done):
+    assert planned(done) == {}
+
+
+def test_adding_an_alpha_runs_only_its_simulations(done):
+    edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].append(0.85))
+    try:
+        jobs = planned(done)
+        # n = 300, 1000, 3000 with max(2, ceil(1000/n)) seeds: 4 + 2 + 2
+        assert jobs["simulate"] == 8
+        assert jobs["series"] == 3
+        assert "warm_up" not in jobs and "velocity" not in jobs and "clusters" not in jobs
+    finally:
+        edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].remove(0.85))
+    assert planned(done) == {}
+
+
+def test_adding_a_seed_runs_only_that_seed(done):
+    edit_quick(done, lambda c: c["ensembles"]["velocity"].__setitem__("min_seeds", 3))
+    try:
+        jobs = planned(done)
+        assert jobs["simulate"] == 1
+        assert "series" not in jobs and "haff_fits" not in jobs
+        assert jobs["velocity"] == 1 and jobs["fig7_velocity_distributions"] == 1
+    finally:
+        edit_quick(done, lambda c: c["ensembles"]["velocity"].__setitem__("min_seeds", 2))
+
+
+def test_a_figure_style_reruns_no_simulation(done):
+    edit_quick(done, lambda c: c["figures"].__setitem__("style", {"cmap": "plasma"}))
+    try:
+        jobs = planned(done)
+        assert "simulate" not in jobs and "series" not in jobs and "haff_fits" not in jobs
+        assert set(FIGURES) <= set(jobs)
+    finally:
+        edit_quick(done, lambda c: c["figures"].pop("style"))
+
+
+def test_plotting_code_change_reruns_only_figures(done):
+    path = done / "src" / "granular_gas" / "plots" / "figures.py"
+    text = path.read_text()
+    path.write_text(text + "\n# a change\n")
+    try:
+        jobs = planned(done)
+        assert set(jobs) - {"all"} == set(FIGURES)
+    finally:
+        path.write_text(text)
+
+
+def test_engine_change_reruns_every_simulation(done):
+    path = done / "src" / "granular_gas" / "impl" / "engine.py"
+    text = path.read_text()
+    path.write_text(text + "\n# a change\n")
+    try:
+        jobs = planned(done)
+        total = sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))
+        assert jobs["warm_up"] == 1
+        assert jobs["simulate"] == total
+    finally:
+        path.write_text(text)
+    assert planned(done) == {}
+
+
+def test_bad_config_stops_before_any_job(done):
+    edit_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.5, 1.5]))
+    try:
+        proc = snakemake(done, "-n", check=False)
+        assert proc.returncode != 0
+        assert "alpha" in proc.stdout + proc.stderr and "1.5" in proc.stdout + proc.stderr
+    finally:
+        edit_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.7, 0.8, 0.9, 0.95]))
+    edit_quick(done, lambda c: c["figures"]["temperature"].__setitem__("n", 12345))
+    try:
+        proc = snakemake(done, "-n", check=False)
+        assert proc.returncode != 0 and "figures.temperature.n" in proc.stdout + proc.stderr
+    finally:
+        edit_quick(done, lambda c: c["figures"]["temperature"].__setitem__("n", 1000))
+
+
+def test_unknown_config_key_is_named(done):
+    edit_quick(done, lambda c: c.__setitem__("colour", "red"))
+    try:
+        proc = snakemake(done, "-n", check=False)
+        assert proc.returncode != 0 and "colour" in proc.stdout + proc.stderr
+    finally:
+        edit_quick(done, lambda c: c.pop("colour"))
+
+
+def test_lint_is_clean():
+    proc = subprocess.run(SNAKEMAKE + ["--lint"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0
+    assert "Lints for" not in proc.stdout + proc.stderr, proc.stdout[-2000:]
+
+
+def test_report_contains_every_figure(done):
+    snakemake(done, "--report", "report.html")
+    html = (done / "report.html").read_text(errors="replace") if (done / "report.html").exists() else ""
+    assert html, "no report written"
+    for f in FIGURES:
+        assert f in html
