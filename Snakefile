@@ -15,6 +15,8 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/haff.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/accuracy.smk"
+include: "workflow/rules/beyond.smk"
 include: "workflow/rules/publish.smk"
 
 

@@ -38,6 +38,109 @@ ensembles:
     record:
       temperature: {points: 201}
       snapshot: [2000]
+  ladder:
+    description: 2 gamma at alpha = 0.9 over a ladder of n and seeds (error against CPU time)
+    boundary: walls
+    init: uniform
+    length_per_grain: 1.0
+    alpha: [0.9]
+    n: [100, 1000, 10000, 100000, 1000000]
+    grains_per_point: 1
+    min_seeds: 8
+    haff_times: 1.5                # the fit window is the first e-fold (about 1.1 Haff times)
+    record:
+      temperature: {points: 121}
+  ladder_gauss:
+    description: as ladder, from a Gaussian start
+    boundary: walls
+    init: gaussian
+    length_per_grain: 1.0
+    alpha: [0.9]
+    n: [100, 1000, 10000, 100000, 1000000]
+    grains_per_point: 1
+    min_seeds: 8
+    haff_times: 1.5
+    record:
+      temperature: {points: 121}
+  haff_gauss:
+    description: As haff, from a Gaussian start with the same T0 (k against n, by fit window)
+    boundary: walls
+    init: gaussian
+    length_per_grain: 1.0
+    alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
+    n: [1000, 10000, 100000]
+    grains_per_point: 6000
+    min_seeds: 3
+    haff_times: 5
+    record:
+      temperature: {points: 201}
+  haff_ring:
+    description: As haff, on a ring
+    boundary: periodic
+    init: uniform
+    length_per_grain: 1.0
+    alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
+    n: [1000, 10000, 100000]
+    grains_per_point: 6000
+    min_seeds: 3
+    haff_times: 5
+    record:
+      temperature: {points: 201}
+  haff_ring_gauss:
+    description: As haff, on a ring from a Gaussian start
+    boundary: periodic
+    init: gaussian
+    length_per_grain: 1.0
+    alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
+    n: [1000, 10000, 100000]
+    grains_per_point: 6000
+    min_seeds: 3
+    haff_times: 5
+    record:
+      temperature: {points: 201}
+  chaos:
+    description: Molecular-chaos test on a ring (no wall losses), up to the collapse
+    boundary: periodic
+    init: uniform
+    length_per_grain: 1.0
+    alpha: [0.7, 0.9]
+    n: [100000]
+    grains_per_point: 1
+    min_seeds: 3
+    haff_times: 8
+    record:
+      temperature: {points: 161}
+      moments: {points: 41}
+  physical_time:
+    description: Cooling in physical time, late regime (TC model), on a ring as in Ben-Naim et al.
+    boundary: periodic
+    init: uniform
+    length_per_grain: 1.0
+    alpha: [0.5, 0.7, 0.9]
+    n: [10000]
+    grains_per_point: 1
+    min_seeds: 3
+    tau_end: 3000
+    regularization: tc
+    t_c: 1.0e-6
+    record:
+      temperature: {log_points: 400, first: 0.01}
+  shape:
+    description: The velocity distribution's shape at equal cooling stages for several alpha (TC past collapses)
+    boundary: walls
+    init: uniform
+    length_per_grain: 1.0
+    alpha: [0.8, 0.9, 0.95, 0.99]
+    n: [30000]
+    grains_per_point: 1
+    min_seeds: 3
+    haff_times: 4
+    regularization: tc
+    t_c: 1.0e-6
+    record:
+      histogram: {haff: [0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0]}
+      histogram_bins: 80
+      histogram_range: 4.0
   velocity:
     description: The paper's figure-7 case (alpha = 0.95, n = L = 3*10^4), TC model past its collapse
     boundary: walls
@@ -66,3 +169,67 @@ figures:
   clusters: {ensemble: cluster, seed: 0, gap_fraction: 0.1, min_grains: 10}
   velocity: {ensemble: velocity}
   style: {cmap: viridis}
+
+# -- how far to trust each number, and what it costs ---------------------------
+stiff:
+  # one case per variation x boundary x regularisation, each a single run that
+  # must end by its budget with a readable status (tables/stiff_cases.csv)
+  base: {n: 1000, length_per_grain: 1.0, alpha: 0.9, v_max: 1.0, tau_end: 100}
+  budget: {max_events: 20000000, wall_time: 30.0}
+  boundaries: [walls, periodic]
+  regularizations:
+    none: {}
+    tc: {t_c_rel: 1.0e-6}          # t_c in units of the initial mean free time (L/n)/v_max
+    cutoff: {delta_rel: 1.0e-6}    # delta in units of v_max
+  variations:
+    "base (n = 1000, alpha = 0.9)": {}
+    "alpha = 1": {alpha: 1.0}
+    "alpha = 0.999999": {alpha: 0.999999}
+    "alpha = 0.5": {alpha: 0.5}
+    "alpha = 0.1": {alpha: 0.1}
+    "alpha = 0.05": {alpha: 0.05}
+    "alpha = 0.01": {alpha: 0.01}
+    "n = 1": {n: 1}
+    "n = 2": {n: 2}
+    "n = 3": {n: 3}
+    "n = 10^6": {n: 1000000, tau_end: 5}
+    "dense: L = 1e-9 n": {length_per_grain: 1.0e-9}
+    "dilute: L = 1e12": {length: 1.0e12}
+    "v_max = 1e-200": {v_max: 1.0e-200}
+    "v_max = 1e150": {v_max: 1.0e150}
+    "n = 20 to tau = 10^4": {n: 20, tau_end: 10000}
+    "n = 1000 to tau = 10^4": {tau_end: 10000}
+
+numerics:
+  # alpha = 0.9 with 20 grains (too few to collapse): the energy ledger as T falls
+  ledger: {base: {n: 20, length: 20.0, alpha: 0.9, seed: 1}, tau_end: [10, 100, 1000, 10000, 100000]}
+  # alpha = 1 between walls: positions against the exact (ghost-particle) solution
+  elastic: {base: {n: 1000, length: 1000.0, alpha: 1.0, seed: 1}, t_end: [10, 100, 1000, 10000, 100000]}
+
+regularization_study:
+  # the figure-6 and figure-7 ensembles rerun with each t_c (TC) and delta (cutoff)
+  scenes:
+    cluster: {gap_fraction: 0.1, min_grains: 10}
+    velocity: {kurtosis_tau: [40, 100]}
+  tc: [1.0e-10, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
+  cutoff: [1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
+  seeds: 3
+
+error_vs_cpu:
+  ensembles: {uniform: ladder, gaussian: ladder_gauss}   # 2 gamma at one alpha
+  k_ensemble: haff                                        # k from every alpha
+  seeds: [2, 4, 8]
+  targets: [0.01, 0.003, 0.001]
+
+# -- physics beyond the paper ---------------------------------------------------
+beyond:
+  k_windows:
+    ensembles: [haff, haff_gauss, haff_ring, haff_ring_gauss]
+    windows:                      # cooling depth ln(T0/T) of the ensemble mean
+      early: [0.0, 0.25]
+      default: [0.0, 1.0]
+      late: [1.0, 3.0]
+  chaos: chaos
+  physical_time: physical_time
+  late_decades: 1.0               # the late exponent: the last decade of t before each run's end
+  shape: shape

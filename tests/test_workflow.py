@@ -79,7 +79,8 @@ def test_quick_preset_runs_end_to_end(done):
             assert (done / "out" / "figures" / f"{f}.{ext}").stat().st_size > 1000
     k = (done / "out" / "tables" / "k_vs_n.csv").read_text().splitlines()
     assert k[0].startswith("n,k,k_se")
-    assert len(k) == 1 + 3  # one row per n of the preset
+    quick = yaml.safe_load((done / "quick.yaml").read_text())
+    assert len(k) == 1 + len(quick["ensembles"]["haff"]["n"])  # one row per n
     # the simulate rule recorded its time and memory
     bench = list((done / "out" / "benchmarks" / "simulate").rglob("*.tsv"))
     assert len(bench) == sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))
@@ -94,9 +95,9 @@ def test_adding_an_alpha_runs_only_its_simulations(done):
     edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].append(0.85))
     try:
         jobs = planned(done)
-        # n = 300, 1000, 3000 with max(2, ceil(1000/n)) seeds: 4 + 2 + 2
-        assert jobs["simulate"] == 8
-        assert jobs["series"] == 3
+        # n = 300, 1000 with max(2, ceil(600/n)) seeds: 2 + 2
+        assert jobs["simulate"] == 4
+        assert jobs["series"] == 2
         assert "warm_up" not in jobs and "velocity" not in jobs and "clusters" not in jobs
     finally:
         edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].remove(0.85))
@@ -156,7 +157,7 @@ def test_bad_config_stops_before_any_job(done):
         assert proc.returncode != 0
         assert "alpha" in proc.stdout + proc.stderr and "1.5" in proc.stdout + proc.stderr
     finally:
-        edit_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.7, 0.8, 0.9, 0.95]))
+        edit_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.8, 0.9, 0.95]))
     edit_quick(done, lambda c: c["figures"]["temperature"].__setitem__("n", 12345))
     try:
         proc = snakemake(done, "-n", check=False)

@@ -128,9 +128,10 @@ class Run:
         self.rec[:n, E.X] = x
         self.rec[:n, E.V] = np.ldexp(v, k0)
         self.rec[:, E.T] = np.inf
-        self.cold = np.zeros((n, 4))
+        self.cold = np.zeros((n, E.C_NCOL))
         self.cold[:, E.C_TCOLL] = -np.inf
         self.cold[:, E.C_ZLAST] = -np.inf
+        self.cold[:, E.C_ZFIRST] = -1.0
         self.rows, self.spill, self.qs, self.qf = Q.allocate(n_slots)
         self.ef = np.zeros(E.E_NFLOAT)
         self.es = np.zeros(E.E_NINT, dtype=np.int64)
@@ -410,12 +411,26 @@ class Run:
         return self._dataset()
 
     def _record_collapse(self):
+        """The collapse's grains and its onset: the first zero-time collision
+        among them (the merge or the long zero-time run that revealed it
+        comes later, as the relative velocities decay to round-off)."""
         grain = int(self.es[E.E_COLLAPSE_GRAIN])
         lo, hi, where = self._collapse_cluster(grain)
+        first = self.cold[lo : hi + 1, E.C_ZFIRST]
+        seen = first >= 0
+        if seen.any():
+            k = int(np.argmin(np.where(seen, first, np.inf)))
+            onset_n = int(first[k])
+            onset_t = self.cold[lo + k, E.C_ZFIRST_T]
+        else:
+            onset_n = int(self.es[E.E_COLLAPSE_N])
+            onset_t = self.ef[E.E_COLLAPSE_T]
         self.collapse = {
-            "tau": 2.0 * int(self.es[E.E_COLLAPSE_N]) / self.n,
-            "t": self.physical_time(self.ef[E.E_COLLAPSE_T]),
-            "ln_t": self.ln_time(self.ef[E.E_COLLAPSE_T]),
+            "tau": 2.0 * onset_n / self.n,
+            "t": self.physical_time(onset_t),
+            "ln_t": self.ln_time(onset_t),
+            "detected_tau": 2.0 * self.ncoll / self.n,
+            "detected_t": self.physical_time(self.ef[E.E_COLLAPSE_T]),
             "first_grain": lo,
             "last_grain": hi,
             "grains": hi - lo + 1,

@@ -185,6 +185,109 @@ def figure_velocity(pooled_nc, outputs, style, log_path):
     velocity_distributions(p, outputs, _regularization_note(p.attrs, float(p.attrs["regularized_fraction_mean"])), style=style)
 
 
+# -- stability and accuracy ---------------------------------------------------
+def stiff(cases, out, log_path):
+    """Run a list of (name, variation, boundary, regularization, kwargs) cases; one row each."""
+    _logging(log_path)
+    from .analysis.cases import run_case
+
+    rows = []
+    for name, variation, boundary, reg, kw in cases:
+        row = {"case": name, "variation": variation, "boundary": boundary, "regularization": reg, **run_case(kw)}
+        log.info("%s: %s (%s)", name, row["status"], row["status_message"])
+        rows.append(row)
+    _write_csv(pd.DataFrame(rows), out)
+
+
+def stiff_table(inputs, out, figure_outputs, log_path):
+    _logging(log_path)
+    from .plots.accuracy import stiff_matrix
+
+    table = pd.concat([pd.read_csv(p, keep_default_na=False) for p in inputs], ignore_index=True)
+    _write_csv(table, out)
+    stiff_matrix(table, figure_outputs)
+
+
+def numerics(spec, out, figure_outputs, log_path):
+    """The engine's own error against run time (energy ledger; alpha = 1 against the exact solution)."""
+    _logging(log_path)
+    from .analysis.cases import describe_run, elastic_error
+    from .driver import simulate
+    from .plots.accuracy import numerics as plot
+
+    rows = []
+    base = spec["ledger"]["base"]
+    for tau_end in spec["ledger"]["tau_end"]:
+        ds = simulate(**base, tau_end=float(tau_end))
+        rows.append({"kind": "ledger", "tau_end": float(tau_end), "t_end": "none", "position_error": "none",
+                     "speeds_exact": "n/a", "energy_sum_drift_max": float(ds.attrs["energy_sum_drift_max"]), **describe_run(ds)})
+    base = spec["elastic"]["base"]
+    for t_end in spec["elastic"]["t_end"]:
+        ds, err, speeds = elastic_error({**base, "t_end": float(t_end)})
+        rows.append({"kind": "elastic", "tau_end": "none", "t_end": float(t_end), "position_error": err,
+                     "speeds_exact": bool(speeds), "energy_sum_drift_max": float(ds.attrs["energy_sum_drift_max"]), **describe_run(ds)})
+    for r in rows:
+        log.info("%s: events %d, ledger %.2e, position error %s, %.2f s", r["kind"], r["events"], r["energy_ledger_error"], r["position_error"], r["wall_time_s"])
+    table = pd.DataFrame(rows)
+    _write_csv(table, out)
+    plot(table, figure_outputs)
+
+
+def regularization(variants, scene_specs, out, curves_out, figure_outputs, log_path):
+    """Observables of the regularised scenes for every (scene, model, parameter)."""
+    _logging(log_path)
+    from .analysis.convergence import variant_row
+    from .analysis.ensemble import temperature_series
+    from .plots.accuracy import regularization as plot
+
+    rows, curves, sizes = [], [], {}
+    for scene, model, value, paths in variants:
+        spec = scene_specs[scene]
+        row, sz = variant_row(model, value, paths, spec.get("gap_fraction", 0.1), spec.get("min_grains", 10), spec.get("kurtosis_tau", ()))
+        rows.append({"scene": scene, **row})
+        sizes.setdefault(scene, []).extend({"model": model, "parameter": value, "grains": g} for g in sz)
+        s = temperature_series(paths)
+        ok = s["count"].values > 0
+        for tau, m in zip(s["tau"].values[ok], (s["ln_T_mean"].values - s["ln_T_mean"].values[0])[ok]):
+            curves.append({"scene": scene, "model": model, "parameter": value, "tau": float(tau), "ln_T_rel": float(m)})
+        log.info("%s %s %g: %s", scene, model, value, row)
+    table = pd.DataFrame(rows)
+    curves = pd.DataFrame(curves)
+    _write_csv(table, out)
+    _write_csv(curves, curves_out)
+    plot(table, curves, {k: pd.DataFrame(v) for k, v in sizes.items() if v}, figure_outputs)
+
+
+def error_vs_cpu(gamma_series, gamma_benchmarks, k_series, k_benchmarks, ladder, targets, out_gamma, out_k, out_soonest, figure_outputs, log_path):
+    """Statistical error of 2 gamma and k against CPU time."""
+    _logging(log_path)
+    from .analysis.cost import cpu_times, gamma_ladder, k_ladder, soonest
+    from .output import open_run
+    from .plots.accuracy import error_vs_cpu as plot
+
+    tables = []
+    for start, paths in gamma_series.items():
+        cpu = cpu_times(gamma_benchmarks[start])
+        theory = 0.9 if start == "uniform" else 1.0
+        t = gamma_ladder([open_run(p) for p in paths], cpu, ladder, theory)
+        t.insert(0, "start", start)
+        tables.append(t)
+    gamma = pd.concat(tables, ignore_index=True)
+    k = k_ladder([open_run(p) for p in k_series], cpu_times(k_benchmarks), 0.9)
+    best = []
+    for start in gamma["start"].unique():
+        b = soonest(gamma[gamma["start"] == start], "relative_se", targets)
+        b.insert(0, "quantity", f"2gamma relative se, {start} start")
+        best.append(b)
+    b = soonest(k, "k_se", targets)
+    b.insert(0, "quantity", "k se, uniform start")
+    best.append(b)
+    _write_csv(gamma, out_gamma)
+    _write_csv(k, out_k)
+    _write_csv(pd.concat(best, ignore_index=True), out_soonest)
+    plot(gamma, k, figure_outputs)
+
+
 # -- the numbers quoted in captions and the README --------------------------
 def summary(k_csv, fits_csv, clusters_csv, pooled_nc, benchmarks, out, log_path):
     """Every number the README and captions quote, as JSON."""
@@ -247,3 +350,92 @@ def publish(figures, summary_json, gallery_dir, readme, flag, log_path):
         text = fh.read()
     _write_text(readme, splice(text, readme_block(numbers)))
     _write_text(flag, "published\n")
+
+
+# -- physics beyond the paper -------------------------------------------------
+def k_windows(series_by_ensemble, windows, collapse_margin, min_points, out, figure_outputs, log_path):
+    """k(n) for every ensemble (start x boundary) and every fit window."""
+    _logging(log_path)
+    from .analysis.physics import k_by_window
+    from .output import open_run
+    from .plots.physics import k_windows as plot
+
+    tables = []
+    for name, paths in series_by_ensemble.items():
+        series = [open_run(p) for p in paths]
+        t = k_by_window(series, windows, collapse_margin, min_points)
+        t.insert(0, "ensemble", name)
+        t.insert(1, "init", series[0].attrs["init"])
+        t.insert(2, "boundary", series[0].attrs["boundary"])
+        tables.append(t)
+    table = pd.concat(tables, ignore_index=True)
+    for _, r in table.iterrows():
+        log.info("%s %s n=%d: k=%.4f +- %.4f", r["ensemble"], r["window"], r["n"], r["k"], r["k_se"])
+    _write_csv(table, out)
+    plot(table, figure_outputs)
+
+
+def chaos(series_paths, run_groups, out_rates, out_prediction, figure_outputs, log_path):
+    """The molecular-chaos test for every alpha of the chaos ensemble."""
+    _logging(log_path)
+    from .analysis.physics import chaos_rates
+    from .output import open_run
+    from .plots.physics import chaos as plot
+
+    rates, preds, onsets = [], [], {}
+    for s_path, paths in zip(series_paths, run_groups):
+        s = open_run(s_path)
+        runs = [open_run(p) for p in paths]
+        r, p = chaos_rates(s, runs)
+        rates.append(r)
+        preds.append(p)
+        onsets[float(s.attrs["alpha"])] = [float(x) for x in s["collapse_tau"].values if np.isfinite(x)]
+    rates = pd.concat(rates, ignore_index=True)
+    preds = pd.concat(preds, ignore_index=True)
+    _write_csv(rates, out_rates)
+    _write_csv(preds, out_prediction)
+    plot(rates, preds, onsets, figure_outputs)
+
+
+def physical_time(series_paths, run_groups, decades, out_curves, out_exponents, figure_outputs, log_path):
+    """T(t) against Haff's law, and the late exponent of T ~ t^-beta, for every alpha."""
+    _logging(log_path)
+    from .analysis.physics import haff_physical_time, late_exponent
+    from .output import open_run
+    from .plots.physics import physical_time as plot
+
+    curves, rows = [], []
+    for s_path, paths in zip(series_paths, run_groups):
+        s = open_run(s_path)
+        runs = [open_run(p) for p in paths]
+        c = haff_physical_time(s, runs)
+        c.insert(0, "alpha", float(s.attrs["alpha"]))
+        curves.append(c)
+        beta, se, count, t_from, t_to = late_exponent(runs, decades)
+        rows.append({"alpha": float(s.attrs["alpha"]), "beta": beta, "beta_se": se, "seeds": count,
+                     "t_from": t_from, "t_to": t_to, "regularization": s.attrs["regularization"],
+                     "regularized_fraction": float(np.mean(s["regularized_fraction"].values)),
+                     "reached_end": int(sum(1 for r in runs if r.attrs["status"] == "tau_end"))})
+        log.info("alpha %g: beta = %.3f +- %.3f (%d seeds)", rows[-1]["alpha"], beta, se, count)
+    curves = pd.concat(curves, ignore_index=True)
+    table = pd.DataFrame(rows)
+    _write_csv(curves, out_curves)
+    _write_csv(table, out_exponents)
+    plot(curves, table, figure_outputs)
+
+
+def velocity_shape(run_groups, out, figure_outputs, log_path):
+    """Kurtosis and bimodality of v/sqrt(T) over tau for every alpha."""
+    _logging(log_path)
+    from .analysis.physics import distribution_shape
+    from .output import open_run
+    from .plots.physics import velocity_shape as plot
+
+    tables, pooled = [], {}
+    for paths in run_groups:
+        runs = [open_run(p) for p in paths]
+        tables.append(distribution_shape(runs))
+        pooled[float(runs[0].attrs["alpha"])] = runs
+    table = pd.concat(tables, ignore_index=True)
+    _write_csv(table, out)
+    plot(table, pooled, figure_outputs)

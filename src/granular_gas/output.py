@@ -154,6 +154,8 @@ def _global_attributes(run):
             "collapse_tau": c["tau"],
             "collapse_t": c["t"],
             "collapse_ln_t": c["ln_t"],
+            "collapse_detected_tau": c["detected_tau"],
+            "collapse_detected_t": c["detected_t"],
             "collapse_first_grain": c["first_grain"],
             "collapse_last_grain": c["last_grain"],
             "collapse_grains": c["grains"],

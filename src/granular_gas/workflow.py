@@ -84,12 +84,19 @@ def tau_end(ens, alpha):
     return float(ens["haff_times"]) / (1.0 - alpha * alpha)
 
 
-def _grid(spec, end):
+def _grid(spec, end, alpha):
+    """A tau grid: {points: K}, {step: d}, {log_points: K, first: t1} (0, then K
+    points spaced evenly in log tau from t1 to tau_end), {haff: [h...]}
+    (tau = h / (1 - alpha^2)), or a list."""
     if spec is None:
         return []
     if isinstance(spec, dict):
         if "points" in spec:
             return np.linspace(0.0, end, int(spec["points"])).tolist()
+        if "log_points" in spec:
+            return [0.0] + np.geomspace(float(spec["first"]), end, int(spec["log_points"])).tolist()
+        if "haff" in spec:
+            return [float(h) / (1.0 - alpha * alpha) for h in spec["haff"]]
         step = float(spec["step"])
         return np.arange(0.0, end + 0.5 * step, step).tolist()
     return [float(t) for t in spec]  # beyond tau_end: RunParameters says so
@@ -111,10 +118,10 @@ def run_parameters(ens, n, alpha, seed):
         tau_end=end,
         regularization=ens.get("regularization", "none"),
         on_collapse=ens.get("on_collapse", "stop"),
-        record_tau=_grid(rec.get("temperature"), end),
-        snapshot_tau=_grid(rec.get("snapshot"), end),
-        histogram_tau=_grid(rec.get("histogram"), end),
-        moments_tau=_grid(rec.get("moments"), end),
+        record_tau=_grid(rec.get("temperature"), end, alpha),
+        snapshot_tau=_grid(rec.get("snapshot"), end, alpha),
+        histogram_tau=_grid(rec.get("histogram"), end, alpha),
+        moments_tau=_grid(rec.get("moments"), end, alpha),
     )
     if ens.get("wall_alpha") is not None:
         kw["wall_alpha"] = float(ens["wall_alpha"])

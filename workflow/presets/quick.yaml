@@ -1,17 +1,21 @@
-# A small version of every scene, for CI and for trying changes:
+# A small version of every scene, for CI and for trying changes (about a minute
+# and a half on 2 cores; the statistics are not meant to be meaningful):
 #   snakemake --cores 2 --configfile workflow/presets/quick.yaml
-# Values here replace those of config.yaml key by key.
+# Values here replace those of config.yaml key by key (nested keys merge).
 outdir: results/quick
 publish: false
 ensembles:
   haff:
-    alpha: [0.7, 0.8, 0.9, 0.95]
-    n: [300, 1000, 3000]
-    grains_per_point: 1000
+    alpha: [0.8, 0.9, 0.95]
+    n: [300, 1000]
+    grains_per_point: 600
     min_seeds: 2
     haff_times: 3
     record:
       temperature: {points: 121}
+  haff_gauss: {alpha: [0.8, 0.9, 0.95], n: [1000], grains_per_point: 1, min_seeds: 2, haff_times: 4}
+  haff_ring: {alpha: [0.8, 0.9, 0.95], n: [1000], grains_per_point: 1, min_seeds: 2, haff_times: 4}
+  haff_ring_gauss: {alpha: [0.8, 0.9, 0.95], n: [1000], grains_per_point: 1, min_seeds: 2, haff_times: 4}
   cluster:
     n: [200]
     grains_per_point: 200
@@ -26,5 +30,26 @@ ensembles:
     tau_end: 40
     record:
       histogram: [0, 5, 10, 20, 40]
+  ladder: {n: [100, 1000], min_seeds: 3}
+  ladder_gauss: {n: [100, 1000], min_seeds: 3}
+  chaos: {n: [10000], min_seeds: 2}
+  physical_time: {alpha: [0.5, 0.9], n: [2000], min_seeds: 2, tau_end: 500, record: {temperature: {log_points: 200, first: 0.01}}}
+  shape: {alpha: [0.9, 0.99], n: [5000], min_seeds: 2}
 figures:
   temperature: {n: 1000}
+stiff:
+  budget: {max_events: 2000000, wall_time: 5.0}
+numerics:
+  ledger: {tau_end: [10, 100, 1000]}
+  elastic: {t_end: [10, 100, 1000]}
+regularization_study:
+  scenes:
+    velocity: {kurtosis_tau: [20, 40]}
+  tc: [1.0e-8, 1.0e-6]
+  cutoff: [1.0e-4, 1.0e-2]
+  seeds: 2
+error_vs_cpu:
+  seeds: [2, 3]
+beyond:
+  k_windows:
+    windows: {early: [0.0, 0.25], default: [0.0, 1.0], late: [1.0, 2.5]}

@@ -19,6 +19,38 @@ def ensemble(name):
     return config["ensembles"][name]
 
 
+def _regularization_variants():
+    """(scene, model, value, ensemble name) of the regularisation study.
+
+    Each variant is its scene's ensemble with one t_c or delta; a variant equal
+    to the scene's own setting reuses the scene's runs.  The variants are added
+    to the config's ensembles, so they are ordinary runs of the workflow.
+    """
+    study = config.get("regularization_study")
+    if not study:
+        return []
+    out = []
+    for scene in study["scenes"]:
+        if scene not in config["ensembles"]:
+            raise WorkflowError(f"config: regularization_study.scenes names an unknown ensemble {scene!r}")
+        base = config["ensembles"][scene]
+        for model, key in (("tc", "t_c"), ("cutoff", "delta")):
+            for value in study[model]:
+                if base.get("regularization") == model and float(base.get(key)) == float(value):
+                    out.append((scene, model, float(value), scene))
+                    continue
+                name = f"{scene}-{model}-{gw.fmt(value)}"
+                derived = {k: v for k, v in base.items() if k not in ("t_c", "delta", "description")}
+                derived.update({"regularization": model, key: float(value), "min_seeds": study["seeds"], "grains_per_point": 1,
+                                "description": f"{scene} with {key} = {value:g} (regularisation study)"})
+                config["ensembles"][name] = derived
+                out.append((scene, model, float(value), name))
+    return out
+
+
+REG_VARIANTS = _regularization_variants()
+
+
 def _check_config():
     """What the schema cannot say: cross-references, and every run's parameters."""
     names = set(config["ensembles"])
@@ -62,7 +94,7 @@ wildcard_constraints:
     n=r"\d+",
     alpha=r"[0-9.e+-]+",
     seed=r"\d+",
-    ensemble=r"[A-Za-z0-9_-]+",
+    ensemble=r"[A-Za-z0-9_.+-]+",
 
 
 def run_params(wildcards):
@@ -96,16 +128,47 @@ def run_runtime(wildcards, attempt):
     return int(5 + 4 * p["n"] * p["tau_end"] / 2 / 1e7 / 60) * attempt
 
 
-def benchmarks():
-    return [f"{OUT}/benchmarks/simulate/{name}/n~{gw.fmt(n)}/alpha~{gw.fmt(a)}/seed~{s}.tsv" for name in config["ensembles"] for n, a, s in gw.runs(ensemble(name))]
+def benchmarks(names=None):
+    names = list(config["ensembles"]) if names is None else names
+    return [f"{OUT}/benchmarks/simulate/{name}/n~{gw.fmt(n)}/alpha~{gw.fmt(a)}/seed~{s}.tsv" for name in names for n, a, s in gw.runs(ensemble(name))]
 
 
+def stiff_groups():
+    """The stiff cases, one job per boundary and regularisation."""
+    from granular_gas.analysis.cases import stiff_cases
+
+    groups = {}
+    for case in stiff_cases(config["stiff"]):
+        groups.setdefault(f"{case[2]}-{case[3]}", []).append(case)
+    return groups
+
+
+STIFF = stiff_groups() if config.get("stiff") else {}
+
+
+def stiff_cases_of(wildcards):
+    return STIFF[wildcards.group]
+
+
+def regularization_inputs():
+    return {f"{scene}/{model}/{value}": ensemble_runs(name) for scene, model, value, name in REG_VARIANTS}
+
+
+def regularization_variants():
+    """The study's variants with their run files, for the rule's params."""
+    return [(scene, model, value, ensemble_runs(name)) for scene, model, value, name in REG_VARIANTS]
+
+
+ACCURACY_FIGURES = ["stiff_cases", "numerics_error", "regularization_convergence", "error_vs_cpu"]
+BEYOND_FIGURES = ["k_windows", "molecular_chaos", "physical_time", "velocity_shape"]
+ACCURACY_TARGETS = [f"{OUT}/figures/{f}.{ext}" for f in ACCURACY_FIGURES + BEYOND_FIGURES for ext in ("png", "pdf")]
 FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
 
 
 def all_targets(wildcards):
     targets = [f"{OUT}/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")]
     targets += [f"{OUT}/tables/haff_fits.csv", f"{OUT}/tables/k_vs_n.csv", f"{OUT}/tables/clusters.csv", f"{OUT}/summary.json"]
+    targets += ACCURACY_TARGETS
     if config.get("publish"):
         targets.append(f"{OUT}/published.flag")
     return targets

@@ -121,6 +121,114 @@ properties:
         properties:
           cmap: {type: string, default: viridis}
 
+  stiff:
+    type: object
+    additionalProperties: false
+    required: [base, boundaries, regularizations, variations]
+    description: "The stiff and extreme cases: one run per variation x boundary x regularisation."
+    properties:
+      base: {type: object, description: "The case every variation changes (n, length_per_grain or length, alpha, v_max, tau_end, init, seed)."}
+      budget:
+        type: object
+        additionalProperties: false
+        description: Event and wall-clock budget of every case.
+        properties:
+          max_events: {type: integer, minimum: 1}
+          wall_time: {type: number, exclusiveMinimum: 0}
+      boundaries:
+        type: array
+        items: {enum: [walls, periodic]}
+        minItems: 1
+      regularizations:
+        type: object
+        description: "none: {}, tc: {t_c_rel}, cutoff: {delta_rel}; t_c in units of (L/n)/v_max, delta in units of v_max."
+        additionalProperties: false
+        properties:
+          none: {type: object}
+          tc: {type: object, required: [t_c_rel], properties: {t_c_rel: {type: number, exclusiveMinimum: 0}}}
+          cutoff: {type: object, required: [delta_rel], properties: {delta_rel: {type: number, exclusiveMinimum: 0}}}
+      variations:
+        type: object
+        minProperties: 1
+        description: Named changes of the base case.
+        additionalProperties: {type: object}
+
+  numerics:
+    type: object
+    additionalProperties: false
+    required: [ledger, elastic]
+    description: The engine's own error against run time.
+    properties:
+      ledger:
+        type: object
+        required: [base, tau_end]
+        properties:
+          base: {type: object, description: Keyword arguments of simulate.}
+          tau_end: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+      elastic:
+        type: object
+        required: [base, t_end]
+        properties:
+          base: {type: object, description: "Keyword arguments of simulate (alpha = 1)."}
+          t_end: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+
+  regularization_study:
+    type: object
+    additionalProperties: false
+    required: [scenes, tc, cutoff, seeds]
+    description: The regularised ensembles rerun for every t_c and delta.
+    properties:
+      scenes:
+        type: object
+        description: "Ensembles to study, each with its observables: gap_fraction and min_grains (clusters), kurtosis_tau (histograms)."
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          properties:
+            gap_fraction: {type: number, exclusiveMinimum: 0}
+            min_grains: {type: integer, minimum: 2}
+            kurtosis_tau: {type: array, items: {type: number, minimum: 0}}
+      tc: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, description: "t_c values (physical time)."}
+      cutoff: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, description: "delta values (physical velocity)."}
+      seeds: {type: integer, minimum: 2}
+
+  error_vs_cpu:
+    type: object
+    additionalProperties: false
+    required: [ensembles, k_ensemble, seeds, targets]
+    description: Statistical error against the CPU time spent.
+    properties:
+      ensembles:
+        type: object
+        description: "uniform and gaussian: ensembles of one alpha over a ladder of n."
+        additionalProperties: false
+        properties:
+          uniform: {type: string}
+          gaussian: {type: string}
+      k_ensemble: {type: string, description: The ensemble whose k is costed (several alpha).}
+      seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1, description: Numbers of seeds in the ladder.}
+      targets: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "Errors for which the cheapest (n, seeds) is named."}
+
+  beyond:
+    type: object
+    additionalProperties: false
+    description: Physics beyond the paper.
+    properties:
+      k_windows:
+        type: object
+        additionalProperties: false
+        required: [ensembles, windows]
+        properties:
+          ensembles: {type: array, items: {type: string}, minItems: 1, description: "Ensembles compared (start x boundary)."}
+          windows:
+            type: object
+            description: "Named fit windows in cooling depth ln(T0/T)."
+            additionalProperties: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
+      chaos: {type: string, description: "Ensemble of the molecular-chaos test (a ring; records temperature and moments)."}
+      physical_time: {type: string, description: "Ensemble of the cooling in physical time (regularised)."}
+      late_decades: {type: number, exclusiveMinimum: 0, default: 1.0, description: "The late exponent is fitted over this many decades of t before the run's end."}
+      shape: {type: string, description: "Ensemble of the velocity-distribution shape (records histograms)."}
+
 required: [outdir, ensembles, haff_fit, figures]
 
 $defs:
@@ -134,5 +242,17 @@ $defs:
         additionalProperties: false
         required: [step]
         properties: {step: {type: number, exclusiveMinimum: 0}}
+      - type: object
+        additionalProperties: false
+        required: [log_points, first]
+        description: "0, then log_points values evenly spaced in log tau from first to tau_end"
+        properties:
+          log_points: {type: integer, minimum: 2}
+          first: {type: number, exclusiveMinimum: 0}
+      - type: object
+        additionalProperties: false
+        required: [haff]
+        description: "tau = h / (1 - alpha^2) for each h: the same cooling stage at every alpha"
+        properties: {haff: {type: array, items: {type: number, minimum: 0}}}
       - type: array
         items: {type: number, minimum: 0}

@@ -43,6 +43,9 @@ C_TCOLL = 0  # internal time of the last collision (TC model)
 C_ZRUN = 1  # length of the current run of zero-time events
 C_ZSTART = 2  # N when that run began
 C_ZLAST = 3  # internal time of the grain's last zero-time event
+C_ZFIRST = 4  # N at the grain's first zero-time event (-1: none yet)
+C_ZFIRST_T = 5  # internal time of that event
+C_NCOL = 6
 
 # boundary
 WALLS = 0
@@ -443,8 +446,10 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
 
         # -- inelastic collapse (infinitely many collisions in finite time)
         # shows up in floating point as grains that collide without the clock
-        # advancing until their velocities merge.  The onset is where the
-        # zero-time run of the detecting grains began.
+        # advancing until their velocities merge (or without end).  A merge
+        # after a flight is not a collapse: only a relative speed below the
+        # resolution of the velocities.  The onset is where the zero-time run
+        # of the detecting grains began.
         if t <= tl_a or t <= tl_b:
             nzero += 1
             if collapsed:
@@ -465,6 +470,12 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             cold[_u(b), C_ZRUN] = z
             cold[_u(b), C_ZSTART] = start
             cold[_u(b), C_ZLAST] = t
+            if cold[_u(a), C_ZFIRST] < 0.0:
+                cold[_u(a), C_ZFIRST] = float(ncoll)
+                cold[_u(a), C_ZFIRST_T] = t
+            if cold[_u(b), C_ZFIRST] < 0.0:
+                cold[_u(b), C_ZFIRST] = float(ncoll)
+                cold[_u(b), C_ZFIRST_T] = t
             if (merged or z >= zmax) and not collapsed:
                 collapsed = 1
                 es[E_COLLAPSE_N] = np.int64(start)
@@ -472,13 +483,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 ef[E_COLLAPSE_T] = t
                 status = ST_COLLAPSE
                 break
-        elif merged and not collapsed:
-            collapsed = 1
-            es[E_COLLAPSE_N] = ncoll
-            es[E_COLLAPSE_GRAIN] = a
-            ef[E_COLLAPSE_T] = t
-            status = ST_COLLAPSE
-            break
         if full:
             status = _ST_REFILL
             break
@@ -565,6 +569,7 @@ def renormalise(k, rec, cold, qf, ef, es):
     for i in range(cold.shape[0]):
         cold[i, C_TCOLL] *= down
         cold[i, C_ZLAST] *= down
+        cold[i, C_ZFIRST_T] *= down
     ef[E_T_NOW] *= down
     ef[E_TC] *= down
     ef[E_DELTA] *= up

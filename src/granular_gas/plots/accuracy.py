@@ -1,0 +1,161 @@
+"""Figures of the stability and accuracy report (stiff cases, numerics,
+regularisation convergence, error against run time)."""
+
+from __future__ import annotations
+
+import matplotlib.patches as mpatches
+import numpy as np
+
+from .style import colours, figure, save
+
+STATUS_COLOUR = {
+    "tau_end": "#4caf50", "t_end": "#4caf50", "collapsed": "#ff9800", "event_budget": "#9e9e9e",
+    "wall_time": "#9e9e9e", "no_more_collisions": "#2196f3", "tau_unreachable": "#2196f3", "rejected": "#f44336",
+}
+
+
+def stiff_matrix(table, outputs):
+    """Status of every stiff case (colour) with its energy-ledger error (text)."""
+    table = table.copy()
+    table["column"] = table["boundary"] + "\n" + table["regularization"]
+    rows = list(dict.fromkeys(table["variation"]))
+    cols = list(dict.fromkeys(table["column"]))
+    fig, ax = figure(figsize=(1.25 * len(cols) + 2.6, 0.32 * len(rows) + 1.4))
+    ax.grid(False)
+    for _, r in table.iterrows():
+        i = rows.index(r["variation"])
+        j = cols.index(r["column"])
+        ax.add_patch(mpatches.Rectangle((j, i), 1, 1, color=STATUS_COLOUR.get(r["status"], "#ffffff"), alpha=0.75))
+        err = r.get("energy_ledger_error")
+        try:
+            text = f"{float(err):.0e}" if float(err) > 0 else "0"
+        except (TypeError, ValueError):
+            text = "-"
+        ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=6.5)
+    ax.set_xlim(0, len(cols))
+    ax.set_ylim(len(rows), 0)
+    ax.set_xticks(np.arange(len(cols)) + 0.5, cols, fontsize=7)
+    ax.set_yticks(np.arange(len(rows)) + 0.5, rows, fontsize=7)
+    ax.xaxis.tick_top()
+    handles = [mpatches.Patch(color=c, alpha=0.75, label=s) for s, c in STATUS_COLOUR.items() if s in set(table["status"])]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1), fontsize=7, title="status")
+    ax.set_title("Stiff and extreme cases: status (colour) and energy-ledger error |T0 − T − Σ losses| / T0 (text)", fontsize=8, pad=28)
+    save(fig, outputs)
+
+
+def numerics(table, outputs):
+    """The engine's own error against wall time: energy ledger and, at alpha = 1, positions."""
+    fig, (left, right) = figure(1, 2, figsize=(8.0, 3.2))
+    led = table[table["kind"] == "ledger"]
+    for col, label, mk in (("energy_ledger_error", "ledger, whole run (units of T0)", "o"),
+                           ("energy_ledger_epoch_error_max", "ledger, worst renormalisation epoch (units of its T)", "s"),
+                           ("energy_sum_drift_max", "running energy sum against exact", "^")):
+        y = np.maximum(led[col].astype(float).values, 1e-18)
+        left.loglog(led["events"], y, mk + "-", ms=4, label=label)
+    left.axhline(np.finfo(float).eps, color="k", lw=0.6, ls=":", label="machine epsilon")
+    left.set_xlabel("events")
+    left.set_ylabel("relative error")
+    left.set_title("α = 0.9, n = 20 (too few to collapse)")
+    left.legend(fontsize=6.5)
+    el = table[table["kind"] == "elastic"]
+    right.loglog(el["events"], np.maximum(el["position_error"].astype(float).values, 1e-18), "o-", ms=4, color=colours(1)[0],
+                 label="max |x − x_exact| / (L/n)")
+    right.axhline(np.finfo(float).eps, color="k", lw=0.6, ls=":")
+    right.set_xlabel("events")
+    right.set_ylabel("position error (units of the mean gap)")
+    right.set_title("α = 1, n = 1000, walls: exact solution")
+    right.legend(fontsize=6.5)
+    fig.tight_layout()
+    save(fig, outputs)
+
+
+def regularization(table, curves, sizes, outputs):
+    """Observables of figures 6 and 7 against t_c (TC) and delta (cutoff)."""
+    scenes = list(dict.fromkeys(table["scene"]))
+    fig, axes = figure(len(scenes), 3, figsize=(10.5, 3.0 * len(scenes)), squeeze=False)
+    for i, scene in enumerate(scenes):
+        t = table[table["scene"] == scene]
+        ax = axes[i, 0]
+        for model, ls in (("tc", "-"), ("cutoff", "--")):
+            sub = curves[(curves["scene"] == scene) & (curves["model"] == model)]
+            values = sorted(sub["parameter"].unique())
+            cols = colours(len(values), "viridis" if model == "tc" else "plasma")
+            for v, c in zip(values, cols):
+                s = sub[sub["parameter"] == v]
+                ax.plot(s["tau"], s["ln_T_rel"], ls, color=c, lw=1, label=f"{'t_c' if model == 'tc' else 'δ'} = {v:g}")
+        ax.set_xlabel("τ")
+        ax.set_ylabel("ln(T/T0), mean over seeds")
+        ax.set_title(f"{scene}: ln T(τ)")
+        ax.legend(fontsize=5.5, ncol=2)
+        ax = axes[i, 1]
+        if scene in sizes and len(sizes[scene]):
+            for model, ls in (("tc", "-"), ("cutoff", "--")):
+                sub = sizes[scene][sizes[scene]["model"] == model]
+                values = sorted(sub["parameter"].unique())
+                cols = colours(len(values), "viridis" if model == "tc" else "plasma")
+                for v, c in zip(values, cols):
+                    s = np.sort(sub[sub["parameter"] == v]["grains"].values)
+                    if s.size:
+                        ax.step(s, 1 - np.arange(s.size) / s.size, ls, where="post", color=c, lw=1)
+            ax.set_xscale("log")
+            ax.set_xlabel("cluster size (grains)")
+            ax.set_ylabel("fraction of clusters ≥ size")
+            ax.set_title(f"{scene}: cluster sizes at the end")
+        else:
+            kcols = [c for c in t.columns if c.startswith("kurtosis_tau") and not c.endswith("_se")]
+            for model, mk in (("tc", "o-"), ("cutoff", "s--")):
+                s = t[t["model"] == model].sort_values("parameter")
+                for kc in kcols:
+                    ax.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=3, capsize=2, label=f"{model}: {kc.replace('kurtosis_tau', 'kurtosis at τ = ')}")
+            ax.axhline(3, color="k", lw=0.6, ls=":")
+            ax.set_xscale("log")
+            ax.set_xlabel("t_c (TC) or δ (cutoff)")
+            ax.set_ylabel("<c⁴>/<c²>²")
+            ax.set_title(f"{scene}: velocity distribution")
+            ax.legend(fontsize=5.5)
+        ax = axes[i, 2]
+        for model, mk in (("tc", "o-"), ("cutoff", "s--")):
+            s = t[t["model"] == model].sort_values("parameter")
+            ax.errorbar(s["parameter"], s["final_ln_T_rel"], yerr=s["final_ln_T_rel_se"], fmt=mk, ms=3, capsize=2, label=f"{model}: final ln(T/T0)")
+            bad = s[s["reached_tau_end"] < s["seeds"]]
+            if len(bad):
+                ax.plot(bad["parameter"], np.full(len(bad), ax.get_ylim()[0]), "x", color="r", ms=6, label=f"{model}: some seeds collapsed")
+        ax.set_xscale("log")
+        ax.set_xlabel("t_c (TC) or δ (cutoff)")
+        ax.set_ylabel("final ln(T/T0)")
+        ax2 = ax.twinx()
+        for model, mk in (("tc", "^:"), ("cutoff", "v:")):
+            s = t[t["model"] == model].sort_values("parameter")
+            ax2.semilogx(s["parameter"], 100 * s["regularized_fraction"], mk, color="0.45", ms=3)
+        ax2.set_ylabel("% collisions made elastic (grey)", color="0.35")
+        ax.set_title(f"{scene}: end state")
+        ax.legend(fontsize=5.5, loc="lower left")
+    fig.tight_layout()
+    save(fig, outputs)
+
+
+def error_vs_cpu(gamma, k, outputs):
+    """Statistical error (and deviation from theory) against CPU seconds, log-log."""
+    fig, (left, right) = figure(1, 2, figsize=(9.0, 3.5))
+    for start, ls in (("uniform", "-"), ("gaussian", "--")):
+        g = gamma[gamma["start"] == start]
+        ns = sorted(g["n"].unique())
+        for n, c in zip(ns, colours(len(ns))):
+            s = g[g["n"] == n].sort_values("seeds")
+            left.loglog(s["cpu_s"], s["relative_se"], "o" + ls, color=c, ms=3, label=f"{start}, n = {n:,}")
+            left.loglog(s["cpu_s"], np.maximum(s["relative_deviation"], 1e-6), "x", color=c, ms=4)
+    left.set_xlabel("CPU seconds of the runs used (benchmark records)")
+    left.set_ylabel("relative error of 2γ at α = 0.9")
+    left.set_title("2γ: standard error (o, lines: solid uniform, dashed Gaussian);\n× |2γ / (k_theory (1 − α²)) − 1|", fontsize=8)
+    left.legend(fontsize=5.5, ncol=2)
+    ns = sorted(k["n"].unique())
+    for n, c in zip(ns, colours(len(ns))):
+        s = k[k["n"] == n].sort_values("seeds")
+        right.loglog(s["cpu_s"], s["k_se"], "o-", color=c, ms=3, label=f"n = {n:,}")
+        right.loglog(s["cpu_s"], np.maximum(s["deviation"], 1e-6), "x", color=c, ms=4)
+    right.set_xlabel("CPU seconds of the runs used (benchmark records)")
+    right.set_ylabel("error of k")
+    right.set_title("k, uniform start: standard error (o); × |k − 0.9|", fontsize=8)
+    right.legend(fontsize=6)
+    fig.tight_layout()
+    save(fig, outputs)

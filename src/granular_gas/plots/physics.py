@@ -1,0 +1,126 @@
+"""Figures of the physics beyond the paper."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .style import colours, figure, save
+
+
+def k_windows(table, outputs):
+    """k against n for each start and boundary, one panel per fit window."""
+    windows = list(dict.fromkeys(table["window"]))
+    fig, axes = figure(1, len(windows), figsize=(3.3 * len(windows), 3.3), sharey=True, squeeze=False)
+    groups = list(dict.fromkeys(zip(table["init"], table["boundary"])))
+    cols = colours(len(groups), "tab10" if len(groups) <= 10 else "viridis")
+    for ax, w in zip(axes[0], windows):
+        t = table[table["window"] == w]
+        for (init, boundary), c in zip(groups, cols):
+            s = t[(t["init"] == init) & (t["boundary"] == boundary)].sort_values("n")
+            ax.errorbar(s["n"], s["k"], yerr=s["k_se"], fmt="o-" if boundary == "walls" else "s--", color=c, ms=3.5, capsize=2,
+                        label=f"{init}, {boundary}")
+        ax.axhline(1.0, color="k", ls="--", lw=0.8)
+        ax.axhline(0.9, color="k", ls=":", lw=0.8)
+        ax.set_xscale("log")
+        d0, d1 = float(t["depth_start"].iloc[0]), float(t["depth_end"].iloc[0])
+        ax.set_title(f"window '{w}': ln(T0/T) from {d0:g} to {d1:g}", fontsize=8)
+        ax.set_xlabel("n")
+    axes[0, 0].set_ylabel("k (slope of 2γ against 1 − α²)")
+    axes[0, 0].legend(fontsize=6.5)
+    fig.suptitle("k is set by the initial distribution and the fit window, not by n (dashed: k = 1, Gaussian; dotted: 0.9, uniform)", fontsize=8)
+    fig.tight_layout()
+    save(fig, outputs)
+
+
+def chaos(rates, preds, onsets, outputs):
+    """-d ln T/d tau measured, as a collision average, and predicted from the distribution."""
+    alphas = sorted(rates["alpha"].unique())
+    fig, axes = figure(1, len(alphas), figsize=(4.0 * len(alphas), 3.3), squeeze=False)
+    for ax, a in zip(axes[0], alphas):
+        r = rates[rates["alpha"] == a]
+        p = preds[preds["alpha"] == a]
+        c = 1 - a * a
+        ax.plot(r["tau"], r["measured"] / c, color="k", lw=1.2, label="measured: −d ln T/dτ")
+        ax.plot(r["tau_mid"], r["collision_average"] / c, color="tab:orange", lw=1, ls="--", label="collision average: (1 − α²) R")
+        if len(p):
+            ax.plot(p["tau"], p["prediction"] / c, "o", color="tab:blue", ms=3, label="molecular chaos, from the\nmeasured distribution")
+        for k, x in enumerate(onsets.get(a, [])):
+            ax.axvline(x, color="tab:red", lw=0.8, alpha=0.6, label="collapse onset" if k == 0 else None)
+        ax.axhline(0.9, color="0.5", ls=":", lw=0.8)
+        ax.set_xlabel("τ")
+        ax.set_ylabel("cooling rate / (1 − α²)")
+        ax.set_title(f"α = {a:g}")
+        ax.legend(fontsize=6)
+    fig.suptitle("Molecular chaos: where the measured rate leaves the prediction, correlations have set in (ring, uniform start)", fontsize=8)
+    fig.tight_layout()
+    save(fig, outputs)
+
+
+def physical_time(curves, table, outputs):
+    """T(t) on log-log axes with Haff's law and the late t^(-2/3) regime."""
+    fig, ax = figure(figsize=(5.6, 3.8))
+    alphas = sorted(curves["alpha"].unique())
+    for a, c in zip(alphas, colours(len(alphas))):
+        s = curves[curves["alpha"] == a]
+        g = s.groupby("tau").agg(t=("t", "mean"), ln_T_rel=("ln_T_rel", "mean"), haff=("haff", "mean"), omega0=("omega0", "mean")).reset_index()
+        g = g[g["t"] > 0]
+        x = g["t"] * g["omega0"]
+        row = table[table["alpha"] == a].iloc[0]
+        ax.loglog(x, np.exp(g["ln_T_rel"]), color=c, lw=1.2, label=f"α = {a:g}: late β = {row['beta']:.3f} ± {row['beta_se']:.3f}")
+        ax.loglog(x, np.exp(g["haff"]), color=c, lw=0.8, ls=":")
+    for a, c in zip(alphas, colours(len(alphas))):
+        row = table[table["alpha"] == a].iloc[0]
+        if not (np.isfinite(row["t_from"]) and np.isfinite(row["t_to"])):
+            continue
+        ref = curves[curves["alpha"] == a].groupby("tau").mean(numeric_only=True)
+        x = ref["t"] * ref["omega0"]
+        xs = np.geomspace(row["t_from"], row["t_to"], 10)
+        y0 = float(np.exp(np.interp(math.log(row["t_from"]), np.log(np.maximum(x, 1e-300)), ref["ln_T_rel"])))
+        ax.loglog(xs, 1.6 * y0 * (xs / xs[0]) ** (-2 / 3), "--", color=c, lw=0.9)
+    ax.plot([], [], "k--", lw=0.9, label="t^(−2/3) over each late fit range (offset)")
+    ax.set_xlabel("t ω0 (physical time in initial collision times)")
+    ax.set_ylabel("T / T0")
+    ax.set_title("Cooling in physical time; dotted: Haff, T0/(1 + γ ω0 t)², with no free parameter", fontsize=7.5)
+    ax.legend(fontsize=6.5)
+    save(fig, outputs)
+
+
+def velocity_shape(table, pooled, outputs):
+    """Kurtosis and bimodality over the cooling depth, for every alpha."""
+    fig, (left, mid, right) = figure(1, 3, figsize=(11.0, 3.3))
+    alphas = sorted(table["alpha"].unique())
+    cols = colours(len(alphas))
+    for a, c in zip(alphas, cols):
+        s = table[table["alpha"] == a].sort_values("depth")
+        left.plot(s["depth"], s["kurtosis"], "o-", color=c, ms=3, label=f"α = {a:g}")
+        mid.plot(s["depth"], s["centre_over_peak"], "o-", color=c, ms=3, label=f"α = {a:g}")
+    left.axhline(1.8, color="k", ls=":", lw=0.8)
+    left.axhline(3.0, color="k", ls="--", lw=0.8)
+    left.set_xlabel("cooling depth ln(T0/T)")
+    left.set_ylabel("kurtosis <c⁴>/<c²>²")
+    left.set_title("dotted: uniform 1.8; dashed: Gaussian 3", fontsize=8)
+    left.legend(fontsize=6.5)
+    mid.axhline(1.0, color="k", lw=0.6)
+    mid.set_xlabel("cooling depth ln(T0/T)")
+    mid.set_ylabel("P(0) / max P  (< 1: two peaks)")
+    mid.set_title("bimodality", fontsize=8)
+    # the scaled distributions at one depth, one line per alpha
+    target = 1.5
+    for a, c in zip(alphas, cols):
+        runs = pooled[a]
+        s = table[table["alpha"] == a]
+        tau = float(s.iloc[int(np.argmin(np.abs(s["depth"].values - target)))]["tau"])
+        h = sum(r["histogram"].sel(histogram_tau=tau).values.astype(float) for r in runs if tau in r["histogram_tau"].values)
+        width = np.diff(runs[0]["c_edge"].values)
+        right.step(runs[0]["c"].values, h / (h.sum() * width), where="mid", color=c, lw=1, label=f"α = {a:g} (τ = {tau:g})")
+    cc = np.linspace(-4, 4, 200)
+    right.plot(cc, np.exp(-cc**2 / 2) / math.sqrt(2 * math.pi), "k--", lw=0.8)
+    right.set_xlabel("c = v/√T")
+    right.set_ylabel("P(c)")
+    right.set_title(f"at cooling depth ≈ {target:g}", fontsize=8)
+    right.legend(fontsize=6)
+    fig.suptitle("The homogeneous state's velocity distribution: the more elastic, the stronger the two peaks", fontsize=8)
+    fig.tight_layout()
+    save(fig, outputs)

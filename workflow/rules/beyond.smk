@@ -1,0 +1,96 @@
+# Physics beyond the paper: why k < 1, molecular chaos, physical-time cooling,
+# and the shape of the velocity distribution.
+
+BEYOND = config.get("beyond", {})
+
+
+def series_groups(name):
+    """Series and per-seed run files of every (n, alpha) of an ensemble."""
+    ens = ensemble(name)
+    pts = gw.points(ens)
+    return [gw.series_path(OUT, name, n, a) for n, a in pts], [
+        [gw.run_path(OUT, name, n, a, s) for s in gw.seeds_for(ens, n)] for n, a in pts
+    ]
+
+
+rule k_windows:
+    input:
+        **{name: ensemble_series(name) for name in BEYOND["k_windows"]["ensembles"]},
+    output:
+        table=report(f"{OUT}/tables/k_windows.csv", caption="../report/k_windows.rst", category="Beyond the paper"),
+        png=report(f"{OUT}/figures/k_windows.png", caption="../report/k_windows.rst", category="Beyond the paper"),
+        pdf=f"{OUT}/figures/k_windows.pdf",
+    log:
+        f"{OUT}/logs/k_windows.log",
+    params:
+        windows=BEYOND["k_windows"]["windows"],
+        collapse_margin=config["haff_fit"]["collapse_margin"],
+        min_points=config["haff_fit"]["min_points"],
+        analysis=ANALYSIS,
+        plots=PLOTS,
+    conda:
+        ENV
+    script:
+        "../scripts/k_windows.py"
+
+
+rule chaos:
+    input:
+        series=series_groups(BEYOND["chaos"])[0],
+        runs=ensemble_runs(BEYOND["chaos"]),
+    output:
+        rates=report(f"{OUT}/tables/chaos_rates.csv", caption="../report/chaos.rst", category="Beyond the paper"),
+        prediction=f"{OUT}/tables/chaos_prediction.csv",
+        png=report(f"{OUT}/figures/molecular_chaos.png", caption="../report/chaos.rst", category="Beyond the paper"),
+        pdf=f"{OUT}/figures/molecular_chaos.pdf",
+    log:
+        f"{OUT}/logs/chaos.log",
+    params:
+        groups=series_groups(BEYOND["chaos"])[1],
+        analysis=ANALYSIS,
+        plots=PLOTS,
+    conda:
+        ENV
+    script:
+        "../scripts/chaos.py"
+
+
+rule physical_time:
+    input:
+        series=series_groups(BEYOND["physical_time"])[0],
+        runs=ensemble_runs(BEYOND["physical_time"]),
+    output:
+        curves=f"{OUT}/tables/physical_time_curves.csv",
+        exponents=report(f"{OUT}/tables/late_exponent.csv", caption="../report/physical_time.rst", category="Beyond the paper"),
+        png=report(f"{OUT}/figures/physical_time.png", caption="../report/physical_time.rst", category="Beyond the paper"),
+        pdf=f"{OUT}/figures/physical_time.pdf",
+    log:
+        f"{OUT}/logs/physical_time.log",
+    params:
+        groups=series_groups(BEYOND["physical_time"])[1],
+        decades=BEYOND.get("late_decades", 1.0),
+        analysis=ANALYSIS,
+        plots=PLOTS,
+    conda:
+        ENV
+    script:
+        "../scripts/physical_time.py"
+
+
+rule velocity_shape:
+    input:
+        runs=ensemble_runs(BEYOND["shape"]),
+    output:
+        table=report(f"{OUT}/tables/velocity_shape.csv", caption="../report/velocity_shape.rst", category="Beyond the paper"),
+        png=report(f"{OUT}/figures/velocity_shape.png", caption="../report/velocity_shape.rst", category="Beyond the paper"),
+        pdf=f"{OUT}/figures/velocity_shape.pdf",
+    log:
+        f"{OUT}/logs/velocity_shape.log",
+    params:
+        groups=series_groups(BEYOND["shape"])[1],
+        analysis=ANALYSIS,
+        plots=PLOTS,
+    conda:
+        ENV
+    script:
+        "../scripts/velocity_shape.py"
