@@ -15,7 +15,7 @@ ensembles:
     length_per_grain: 1.0          # L = n (density 1; point grains: only L/n sets the time unit)
     alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
     n: [1000, 3000, 10000, 30000, 100000, 300000, 1000000]
-    grains_per_point: 24000        # seeds per (n, alpha) = max(min_seeds, ceil(this / n))
+    grains_per_point: 12000        # seeds per (n, alpha) = max(min_seeds, ceil(this / n))
     min_seeds: 3
     haff_times: 8                  # tau_end = haff_times / (1 - alpha^2); runs stop earlier at a collapse
     regularization: none           # no collapse inside the fit window, so none is needed
@@ -33,8 +33,13 @@ ensembles:
     tau_end: 2000
     regularization: tc
     # t_c in physical time (units L/n / v_max = 10 here); collisions of a grain
-    # closer than this to its previous one are elastic (Luding & McNamara 1998)
-    t_c: 1.0e-6
+    # closer than this to its previous one are elastic (Luding & McNamara 1998).
+    # Chosen from the regularisation study (tables/regularization_convergence.csv):
+    # ln T, the cluster count and the cluster fraction agree within their errors
+    # for t_c from 1e-10 to 1e-6 and drift beyond 1e-4; 1e-8 sits two decades
+    # inside that plateau.  The velocity cutoff has no such plateau (below 1e-4
+    # positions still collapse, at 1e-4 most collisions are made elastic).
+    t_c: 1.0e-8
     record:
       temperature: {points: 201}
       snapshot: [2000]
@@ -44,7 +49,7 @@ ensembles:
     init: uniform
     length_per_grain: 1.0
     alpha: [0.9]
-    n: [100, 1000, 10000, 100000, 1000000]
+    n: [1000, 10000, 100000, 1000000]
     grains_per_point: 1
     min_seeds: 8
     haff_times: 1.5                # the fit window is the first e-fold (about 1.1 Haff times)
@@ -56,7 +61,7 @@ ensembles:
     init: gaussian
     length_per_grain: 1.0
     alpha: [0.9]
-    n: [100, 1000, 10000, 100000, 1000000]
+    n: [1000, 10000, 100000, 1000000]
     grains_per_point: 1
     min_seeds: 8
     haff_times: 1.5
@@ -68,8 +73,8 @@ ensembles:
     init: gaussian
     length_per_grain: 1.0
     alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
-    n: [1000, 10000, 100000]
-    grains_per_point: 6000
+    n: [10000, 100000]             # k does not depend on n (figure 5): two suffice here
+    grains_per_point: 1
     min_seeds: 3
     haff_times: 5
     record:
@@ -80,8 +85,8 @@ ensembles:
     init: uniform
     length_per_grain: 1.0
     alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
-    n: [1000, 10000, 100000]
-    grains_per_point: 6000
+    n: [10000, 100000]             # k does not depend on n (figure 5): two suffice here
+    grains_per_point: 1
     min_seeds: 3
     haff_times: 5
     record:
@@ -92,8 +97,8 @@ ensembles:
     init: gaussian
     length_per_grain: 1.0
     alpha: [0.6, 0.7, 0.8, 0.9, 0.95, 0.98]
-    n: [1000, 10000, 100000]
-    grains_per_point: 6000
+    n: [10000, 100000]             # k does not depend on n (figure 5): two suffice here
+    grains_per_point: 1
     min_seeds: 3
     haff_times: 5
     record:
@@ -136,7 +141,7 @@ ensembles:
     min_seeds: 3
     haff_times: 4
     regularization: tc
-    t_c: 1.0e-6
+    t_c: 1.0e-8
     record:
       histogram: {haff: [0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0]}
       histogram_bins: 80
@@ -152,7 +157,7 @@ ensembles:
     min_seeds: 4
     tau_end: 100
     regularization: tc
-    t_c: 1.0e-6
+    t_c: 1.0e-8                    # as for figure 6: inside the plateau of the regularisation study
     record:
       temperature: {points: 201}
       histogram: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]
@@ -230,6 +235,8 @@ beyond:
       default: [0.0, 1.0]
       late: [1.0, 3.0]
   chaos: chaos
-  physical_time: physical_time
+  physical_time:
+    ensemble: physical_time
+    t_c: [1.0e-6, 1.0e-4, 1.0e-2]   # the late exponent turned out to depend on t_c: show it
   late_decades: 1.0               # the late exponent: the last decade of t before each run's end
   shape: shape

@@ -1,7 +1,17 @@
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+
 import numpy as np
 import pytest
+import yaml
 
 import granular_gas as gg
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -53,3 +63,49 @@ def assert_decoded_equal(a, b, ignore_attrs=("history", "wall_time_s", "collisio
         a.attrs.pop(key, None)
         b.attrs.pop(key, None)
     xr.testing.assert_identical(a, b)
+
+
+# -- the workflow in a temporary copy ------------------------------------------
+def copy_workflow(dst):
+    """Snakefile, config, workflow/ and the package sources (first on PYTHONPATH, so tests can edit them)."""
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / name, dst / name)
+    shutil.copytree(ROOT / "workflow", dst / "workflow")
+    shutil.copytree(ROOT / "profiles", dst / "profiles")
+    shutil.copytree(ROOT / "src", dst / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    quick = yaml.safe_load((ROOT / "workflow/presets/quick.yaml").read_text())
+    quick["outdir"] = "out"
+    (dst / "quick.yaml").write_text(yaml.safe_dump(quick))
+
+
+def workflow_env(wd, extra=None):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(wd / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    env.update(extra or {})
+    return env
+
+
+def snakemake(wd, *args, check=True, env=None, timeout=900, cores=True):
+    cmd = [sys.executable, "-m", "snakemake"] + (["--cores", "2"] if cores else []) + ["--configfile", "quick.yaml", *args]
+    proc = subprocess.run(cmd, cwd=wd, env=workflow_env(wd, env), capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
+def planned(wd):
+    """Jobs a dry run would run, as {rule: count}."""
+    out = snakemake(wd, "-n").stdout
+    if "Nothing to be done" in out:
+        return {}
+    table = out.split("Job stats:")[1].split("total")[0]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}
+
+
+@pytest.fixture(scope="session")
+def quick_workflow(tmp_path_factory):
+    """A temporary copy of the workflow after one full local run of the quick preset."""
+    wd = tmp_path_factory.mktemp("wf")
+    copy_workflow(wd)
+    snakemake(wd)
+    return wd

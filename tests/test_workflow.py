@@ -4,10 +4,6 @@ One end-to-end run, then dry runs (``snakemake -n``) after each kind of change
 to check that exactly what depends on it would rerun.
 """
 
-import os
-import pathlib
-import re
-import shutil
 import subprocess
 import sys
 
@@ -16,39 +12,12 @@ import yaml
 
 pytestmark = pytest.mark.workflow
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+from conftest import ROOT, planned, snakemake
 
 
-def _copy_workflow(dst):
-    for name in ("Snakefile", "config.yaml"):
-        shutil.copy(ROOT / name, dst / name)
-    shutil.copytree(ROOT / "workflow", dst / "workflow")
-    # the package's sources too, so a test can edit them (first on PYTHONPATH)
-    shutil.copytree(ROOT / "src", dst / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-
-
-def _env(wd):
-    env = dict(os.environ)
-    env["PYTHONPATH"] = str(wd / "src") + os.pathsep + env.get("PYTHONPATH", "")
-    return env
-
-
-def snakemake(wd, *args, check=True):
-    cmd = SNAKEMAKE + ["--cores", "2", "--configfile", "quick.yaml", *args]
-    proc = subprocess.run(cmd, cwd=wd, env=_env(wd), capture_output=True, text=True, timeout=600)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
-    return proc
-
-
-def planned(wd):
-    """Jobs a dry run would run, as {rule: count}."""
-    out = snakemake(wd, "-n").stdout
-    if "Nothing to be done" in out:
-        return {}
-    table = out.split("Job stats:")[1].split("total")[0]
-    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}
+@pytest.fixture(scope="module")
+def done(quick_workflow):
+    return quick_workflow
 
 
 def edit_quick(wd, change):
@@ -56,18 +25,6 @@ def edit_quick(wd, change):
     cfg = yaml.safe_load(path.read_text())
     change(cfg)
     path.write_text(yaml.safe_dump(cfg))
-
-
-@pytest.fixture(scope="module")
-def done(tmp_path_factory):
-    """A temporary copy of the workflow after one full run of the quick preset."""
-    wd = tmp_path_factory.mktemp("wf")
-    _copy_workflow(wd)
-    quick = yaml.safe_load((ROOT / "workflow/presets/quick.yaml").read_text())
-    quick["outdir"] = "out"
-    (wd / "quick.yaml").write_text(yaml.safe_dump(quick))
-    snakemake(wd)
-    return wd
 
 
 FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
@@ -176,7 +133,7 @@ def test_unknown_config_key_is_named(done):
 
 
 def test_lint_is_clean():
-    proc = subprocess.run(SNAKEMAKE + ["--lint"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--lint"], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0
     assert "Lints for" not in proc.stdout + proc.stderr, proc.stdout[-2000:]
 

@@ -276,10 +276,10 @@ def error_vs_cpu(gamma_series, gamma_benchmarks, k_series, k_benchmarks, ladder,
     k = k_ladder([open_run(p) for p in k_series], cpu_times(k_benchmarks), 0.9)
     best = []
     for start in gamma["start"].unique():
-        b = soonest(gamma[gamma["start"] == start], "relative_se", targets)
+        b = soonest(gamma[gamma["start"] == start], "expected_relative_se", targets)
         b.insert(0, "quantity", f"2gamma relative se, {start} start")
         best.append(b)
-    b = soonest(k, "k_se", targets)
+    b = soonest(k, "expected_k_se", targets)
     b.insert(0, "quantity", "k se, uniform start")
     best.append(b)
     _write_csv(gamma, out_gamma)
@@ -289,24 +289,21 @@ def error_vs_cpu(gamma_series, gamma_benchmarks, k_series, k_benchmarks, ladder,
 
 
 # -- the numbers quoted in captions and the README --------------------------
-def summary(k_csv, fits_csv, clusters_csv, pooled_nc, benchmarks, out, log_path):
-    """Every number the README and captions quote, as JSON."""
+def summary(inputs, benchmarks, out, log_path):
+    """Every number the README and captions quote, as JSON (``inputs``: named table paths)."""
     _logging(log_path)
     from .analysis.distributions import kurtosis_from_histogram
     from .output import open_run
 
-    k = pd.read_csv(k_csv)
-    fits = pd.read_csv(fits_csv)
-    cl = pd.read_csv(clusters_csv)
-    p = open_run(pooled_nc)
+    read = lambda key: pd.read_csv(inputs[key], keep_default_na=False) if key in ("stiff",) else pd.read_csv(inputs[key])  # noqa: E731
+    k, fits, cl = read("k"), read("fits"), read("clusters")
+    p = open_run(inputs["velocity"])
     kurt = kurtosis_from_histogram(p["density"].values, p["c"].values, np.diff(p["c_edge"].values))
-    cpu = 0.0
-    for path in benchmarks:
-        b = pd.read_csv(path, sep="\t")
-        cpu += float(b["s"].iloc[0])
+    cpu = sum(float(pd.read_csv(path, sep="\t")["cpu_time"].iloc[0]) for path in benchmarks)
     seeds = cl["seed"].nunique() if len(cl) else 0
-    out_data = {
+    data = {
         "k": [{"n": int(r.n), "k": float(r.k), "k_se": float(r.k_se), "chi2_per_dof": float(r.chi2_per_dof)} for r in k.itertuples()],
+        "k_point_range": [float(fits["k_point"].min()), float(fits["k_point"].max())],
         "fits": {
             "points": int(len(fits)),
             "ok": int((fits["status"] == "ok").sum()),
@@ -329,7 +326,61 @@ def summary(k_csv, fits_csv, clusters_csv, pooled_nc, benchmarks, out, log_path)
         "simulate_cpu_seconds": cpu,
         "simulate_jobs": len(benchmarks),
     }
-    _write_text(out, json.dumps(out_data, indent=1) + "\n")
+    if "stiff" in inputs:
+        st = read("stiff")
+        led = pd.to_numeric(st["energy_ledger_error"], errors="coerce")
+        text = st.astype(str).apply(lambda col: col.str.lower())
+        data["stiff"] = {
+            "cases": int(len(st)),
+            "statuses": {k2: int(v) for k2, v in st["status"].value_counts().items()},
+            "ledger_error_max": float(led.max()),
+            "nan_or_inf_cells": int(text.isin(["nan", "inf", "-inf"]).sum().sum()),
+        }
+    if "numerics" in inputs:
+        nm = read("numerics")
+        led = nm[nm["kind"] == "ledger"]
+        el = nm[nm["kind"] == "elastic"]
+        data["numerics"] = {
+            "ledger_events_max": int(led["events"].max()),
+            "ledger_error_max": float(led["energy_ledger_error"].max()),
+            "epoch_error_max": float(led["energy_ledger_epoch_error_max"].max()),
+            "elastic_events_max": int(el["events"].max()),
+            "elastic_position_error_max": float(pd.to_numeric(el["position_error"]).max()),
+        }
+    if "soonest" in inputs:
+        so = read("soonest")
+        data["soonest"] = [{k2: (v.item() if hasattr(v, "item") else v) for k2, v in r.items()} for r in so.to_dict("records")]
+    if "k_windows" in inputs:
+        kw = read("k_windows")
+        g = kw.groupby(["window", "init", "boundary"]).agg(k=("k", "mean"), k_min=("k", "min"), k_max=("k", "max")).reset_index()
+        data["k_windows"] = g.to_dict("records")
+    if "late" in inputs:
+        le = read("late")
+        data["late_exponent"] = [{"t_c": float(r.t_c), "alpha": float(r.alpha), "beta": float(r.beta), "beta_se": float(r.beta_se), "t_from": float(r.t_from), "t_to": float(r.t_to), "regularized_fraction": float(r.regularized_fraction)} for r in le.itertuples()]
+    if "regularization" in inputs:
+        rg = read("regularization")
+        data["regularization"] = rg[["scene", "model", "parameter", "seeds", "collapsed", "final_ln_T_rel", "final_ln_T_rel_se", "regularized_fraction"]].to_dict("records")
+    if "chaos" in inputs:
+        ch = read("chaos")
+        pr = read("chaos_prediction")
+        rows = []
+        for a in sorted(ch["alpha"].unique()):
+            c = ch[ch["alpha"] == a]
+            q = pr[pr["alpha"] == a]
+            pred = np.interp(c["tau"], q["tau"], q["prediction"])
+            gap = np.abs(c["measured"].values / pred - 1)
+            parted = c["tau"].values[np.argmax(gap > 0.05)] if np.any(gap > 0.05) else float("nan")
+            rows.append({"alpha": float(a), "tau_parted_5pct": float(parted), "initial_rate": float(c["collision_average"].iloc[0] / (1 - a * a))})
+        data["chaos"] = rows
+    if "shape" in inputs:
+        sh = read("shape")
+        rows = []
+        for a in sorted(sh["alpha"].unique()):
+            s2 = sh[sh["alpha"] == a]
+            i = int(np.argmin(np.abs(s2["depth"].values - 1.5)))
+            rows.append({"alpha": float(a), "depth": float(s2["depth"].iloc[i]), "centre_over_peak": float(s2["centre_over_peak"].iloc[i]), "kurtosis": float(s2["kurtosis"].iloc[i])})
+        data["shape"] = rows
+    _write_text(out, json.dumps(data, indent=1, default=float) + "\n")
 
 
 def publish(figures, summary_json, gallery_dir, readme, flag, log_path):
@@ -397,26 +448,32 @@ def chaos(series_paths, run_groups, out_rates, out_prediction, figure_outputs, l
     plot(rates, preds, onsets, figure_outputs)
 
 
-def physical_time(series_paths, run_groups, decades, out_curves, out_exponents, figure_outputs, log_path):
-    """T(t) against Haff's law, and the late exponent of T ~ t^-beta, for every alpha."""
+def physical_time(variants, decades, out_curves, out_exponents, figure_outputs, log_path):
+    """T(t) against Haff's law, and the late exponent of T ~ t^-beta, for every t_c and alpha.
+
+    ``variants``: [(t_c, (series paths, per-point run paths))].
+    """
     _logging(log_path)
     from .analysis.physics import haff_physical_time, late_exponent
     from .output import open_run
     from .plots.physics import physical_time as plot
 
     curves, rows = [], []
-    for s_path, paths in zip(series_paths, run_groups):
-        s = open_run(s_path)
-        runs = [open_run(p) for p in paths]
-        c = haff_physical_time(s, runs)
-        c.insert(0, "alpha", float(s.attrs["alpha"]))
-        curves.append(c)
-        beta, se, count, t_from, t_to = late_exponent(runs, decades)
-        rows.append({"alpha": float(s.attrs["alpha"]), "beta": beta, "beta_se": se, "seeds": count,
-                     "t_from": t_from, "t_to": t_to, "regularization": s.attrs["regularization"],
-                     "regularized_fraction": float(np.mean(s["regularized_fraction"].values)),
-                     "reached_end": int(sum(1 for r in runs if r.attrs["status"] == "tau_end"))})
-        log.info("alpha %g: beta = %.3f +- %.3f (%d seeds)", rows[-1]["alpha"], beta, se, count)
+    for t_c, (series_paths, run_groups) in variants:
+        for s_path, paths in zip(series_paths, run_groups):
+            s = open_run(s_path)
+            runs = [open_run(p) for p in paths]
+            c = haff_physical_time(s, runs)
+            c.insert(0, "alpha", float(s.attrs["alpha"]))
+            c.insert(0, "t_c", float(t_c))
+            curves.append(c)
+            beta, se, count, t_from, t_to = late_exponent(runs, decades)
+            rows.append({"t_c": float(t_c), "alpha": float(s.attrs["alpha"]), "beta": beta, "beta_se": se, "seeds": count,
+                         "t_from": t_from, "t_to": t_to,
+                         "regularized_fraction": float(np.mean(s["regularized_fraction"].values)),
+                         "reached_end": int(sum(1 for r in runs if r.attrs["status"] == "tau_end")),
+                         "end_tau_min": float(np.min(s["stop_tau"].values))})
+            log.info("t_c %g alpha %g: beta = %.3f +- %.3f (%d seeds)", t_c, rows[-1]["alpha"], beta, se, count)
     curves = pd.concat(curves, ignore_index=True)
     table = pd.DataFrame(rows)
     _write_csv(curves, out_curves)

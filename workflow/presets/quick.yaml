@@ -51,5 +51,6 @@ regularization_study:
 error_vs_cpu:
   seeds: [2, 3]
 beyond:
+  physical_time: {t_c: [1.0e-6, 1.0e-2]}
   k_windows:
     windows: {early: [0.0, 0.25], default: [0.0, 1.0], late: [1.0, 2.5]}

@@ -57,8 +57,8 @@ rule chaos:
 
 rule physical_time:
     input:
-        series=series_groups(BEYOND["physical_time"])[0],
-        runs=ensemble_runs(BEYOND["physical_time"]),
+        series=[p for _, name in PHYSICAL_VARIANTS for p in series_groups(name)[0]],
+        runs=[p for _, name in PHYSICAL_VARIANTS for p in ensemble_runs(name)],
     output:
         curves=f"{OUT}/tables/physical_time_curves.csv",
         exponents=report(f"{OUT}/tables/late_exponent.csv", caption="../report/physical_time.rst", category="Beyond the paper"),
@@ -67,7 +67,7 @@ rule physical_time:
     log:
         f"{OUT}/logs/physical_time.log",
     params:
-        groups=series_groups(BEYOND["physical_time"])[1],
+        variants=[(t_c, series_groups(name)) for t_c, name in PHYSICAL_VARIANTS],
         decades=BEYOND.get("late_decades", 1.0),
         analysis=ANALYSIS,
         plots=PLOTS,

@@ -19,36 +19,51 @@ def ensemble(name):
     return config["ensembles"][name]
 
 
-def _regularization_variants():
-    """(scene, model, value, ensemble name) of the regularisation study.
+def derive_ensemble(scene, model, value, seeds=None):
+    """The name of ``scene``'s ensemble with regularisation ``model`` at ``value``.
 
-    Each variant is its scene's ensemble with one t_c or delta; a variant equal
-    to the scene's own setting reuses the scene's runs.  The variants are added
-    to the config's ensembles, so they are ordinary runs of the workflow.
+    A variant equal to the scene's own setting is the scene itself (its runs
+    are reused); any other is added to the config's ensembles, so that it is
+    an ordinary ensemble of the workflow.
     """
+    if scene not in config["ensembles"]:
+        raise WorkflowError(f"config: {scene!r} is not an ensemble")
+    base = config["ensembles"][scene]
+    key = {"tc": "t_c", "cutoff": "delta"}[model]
+    if base.get("regularization") == model and float(base.get(key)) == float(value):
+        return scene
+    name = f"{scene}-{model}-{gw.fmt(value)}"
+    derived = {k: v for k, v in base.items() if k not in ("t_c", "delta", "description")}
+    derived.update({"regularization": model, key: float(value), "description": f"{scene} with {key} = {value:g}"})
+    if seeds is not None:
+        derived.update({"min_seeds": seeds, "grains_per_point": 1})
+    config["ensembles"][name] = derived
+    return name
+
+
+def _regularization_variants():
+    """(scene, model, value, ensemble name) of the regularisation study."""
     study = config.get("regularization_study")
     if not study:
         return []
-    out = []
-    for scene in study["scenes"]:
-        if scene not in config["ensembles"]:
-            raise WorkflowError(f"config: regularization_study.scenes names an unknown ensemble {scene!r}")
-        base = config["ensembles"][scene]
-        for model, key in (("tc", "t_c"), ("cutoff", "delta")):
-            for value in study[model]:
-                if base.get("regularization") == model and float(base.get(key)) == float(value):
-                    out.append((scene, model, float(value), scene))
-                    continue
-                name = f"{scene}-{model}-{gw.fmt(value)}"
-                derived = {k: v for k, v in base.items() if k not in ("t_c", "delta", "description")}
-                derived.update({"regularization": model, key: float(value), "min_seeds": study["seeds"], "grains_per_point": 1,
-                                "description": f"{scene} with {key} = {value:g} (regularisation study)"})
-                config["ensembles"][name] = derived
-                out.append((scene, model, float(value), name))
-    return out
+    return [
+        (scene, model, float(value), derive_ensemble(scene, model, value, study["seeds"]))
+        for scene in study["scenes"]
+        for model in ("tc", "cutoff")
+        for value in study[model]
+    ]
+
+
+def _physical_time_variants():
+    """(t_c, ensemble name) of the physical-time scene."""
+    spec = config.get("beyond", {}).get("physical_time")
+    if not spec:
+        return []
+    return [(float(v), derive_ensemble(spec["ensemble"], "tc", v)) for v in spec["t_c"]]
 
 
 REG_VARIANTS = _regularization_variants()
+PHYSICAL_VARIANTS = _physical_time_variants()
 
 
 def _check_config():
@@ -88,6 +103,31 @@ def _check_config():
 
 
 _check_config()
+
+
+# light steps run where snakemake runs, not as cluster jobs
+localrules:
+    all,
+    series,
+    haff_fits,
+    k_regression,
+    fig2_temperature,
+    fig3_log_temperature,
+    fig4_haff_fit,
+    fig5_k_vs_n,
+    clusters,
+    fig6_clusters,
+    velocity,
+    fig7_velocity_distributions,
+    summary,
+    publish,
+    stiff_table,
+    regularization_convergence,
+    error_vs_cpu,
+    k_windows,
+    chaos,
+    physical_time,
+    velocity_shape,
 
 
 wildcard_constraints:

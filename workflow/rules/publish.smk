@@ -7,6 +7,15 @@ rule summary:
         fits=rules.haff_fits.output[0],
         clusters=rules.clusters.output[0],
         velocity=rules.velocity.output[0],
+        stiff=rules.stiff_table.output.table,
+        numerics=rules.numerics.output.table,
+        soonest=rules.error_vs_cpu.output.soonest,
+        k_windows=rules.k_windows.output.table,
+        late=rules.physical_time.output.exponents,
+        chaos=rules.chaos.output.rates,
+        chaos_prediction=rules.chaos.output.prediction,
+        shape=rules.velocity_shape.output.table,
+        regularization=rules.regularization_convergence.output.table,
         benchmarks=benchmarks(),
     output:
         report(f"{OUT}/summary.json", caption="../report/summary.rst", category="Tables"),
@@ -23,7 +32,7 @@ rule summary:
 rule publish:
     # refreshes docs/figures/*.png and the README's results block (publish: true)
     input:
-        figures=[f"{OUT}/figures/{f}.png" for f in FIGURES],
+        figures=[f"{OUT}/figures/{f}.png" for f in FIGURES + ACCURACY_FIGURES + BEYOND_FIGURES],
         summary=rules.summary.output[0],
     output:
         flag=f"{OUT}/published.flag",

@@ -225,7 +225,14 @@ properties:
             description: "Named fit windows in cooling depth ln(T0/T)."
             additionalProperties: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
       chaos: {type: string, description: "Ensemble of the molecular-chaos test (a ring; records temperature and moments)."}
-      physical_time: {type: string, description: "Ensemble of the cooling in physical time (regularised)."}
+      physical_time:
+        type: object
+        additionalProperties: false
+        required: [ensemble, t_c]
+        description: "Cooling in physical time: an ensemble (a ring) rerun with each TC t_c."
+        properties:
+          ensemble: {type: string}
+          t_c: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
       late_decades: {type: number, exclusiveMinimum: 0, default: 1.0, description: "The late exponent is fitted over this many decades of t before the run's end."}
       shape: {type: string, description: "Ensemble of the velocity-distribution shape (records histograms)."}
 

@@ -2,6 +2,6 @@
 from granular_gas import jobs
 
 jobs.physical_time(
-    snakemake.input.series, snakemake.params.groups, snakemake.params.decades, snakemake.output.curves,
+    snakemake.params.variants, snakemake.params.decades, snakemake.output.curves,
     snakemake.output.exponents, [snakemake.output.png, snakemake.output.pdf], snakemake.log[0],
 )

@@ -33,6 +33,10 @@ def gamma_ladder(series_list, cpu, ladder, k_theory, depth=WINDOW_DEPTH, collaps
         n = int(series.attrs["n"])
         alpha = float(series.attrs["alpha"])
         seeds = series["seed"].values
+        full = fit_point(series, depth=depth, collapse_margin=collapse_margin)
+        # the scatter of one seed, from all of them: a two-seed standard error
+        # is itself too uncertain to choose by
+        sd_one = full["two_gamma_se"] * math.sqrt(seeds.size)
         for s in ladder:
             if s > seeds.size or s < 2:
                 continue
@@ -43,6 +47,7 @@ def gamma_ladder(series_list, cpu, ladder, k_theory, depth=WINDOW_DEPTH, collaps
                 "cpu_s": float(sum(cpu[(n, alpha, int(x))] for x in seeds[:s])),
                 "two_gamma": r["two_gamma"], "two_gamma_se": r["two_gamma_se"],
                 "relative_se": r["two_gamma_se"] / r["two_gamma"],
+                "expected_relative_se": sd_one / math.sqrt(s) / full["two_gamma"],
                 "theory": theory, "relative_deviation": abs(r["two_gamma"] / theory - 1),
             })
     return pd.DataFrame(rows)
@@ -56,12 +61,15 @@ def k_ladder(series_list, cpu, k_theory, depth=WINDOW_DEPTH, collapse_margin=COL
     rows = []
     for n, group in sorted(by_n.items()):
         most = min(int(s.sizes["seed"]) for s in group)
+        full = pd.DataFrame([fit_point(s, depth=depth, collapse_margin=collapse_margin) for s in group])
+        k_full, k_se_full, _, _ = k_fit(full["one_minus_alpha2"], full["two_gamma"], full["two_gamma_se"])
         for count in range(2, most + 1):
             fits = [fit_point(_subset(s, count), depth=depth, collapse_margin=collapse_margin) for s in group]
             f = pd.DataFrame(fits)
             k, k_se, chi2, m = k_fit(f["one_minus_alpha2"], f["two_gamma"], f["two_gamma_se"])
             cpu_s = sum(cpu[(n, float(s.attrs["alpha"]), int(x))] for s in group for x in s["seed"].values[:count])
             rows.append({"n": n, "seeds": count, "cpu_s": float(cpu_s), "k": k, "k_se": k_se, "chi2_per_dof": chi2,
+                         "expected_k_se": k_se_full * math.sqrt(most / count),
                          "k_theory": k_theory, "deviation": abs(k - k_theory)})
     return pd.DataFrame(rows)
 

@@ -59,31 +59,32 @@ def chaos(rates, preds, onsets, outputs):
 
 
 def physical_time(curves, table, outputs):
-    """T(t) on log-log axes with Haff's law and the late t^(-2/3) regime."""
-    fig, ax = figure(figsize=(5.6, 3.8))
-    alphas = sorted(curves["alpha"].unique())
-    for a, c in zip(alphas, colours(len(alphas))):
-        s = curves[curves["alpha"] == a]
-        g = s.groupby("tau").agg(t=("t", "mean"), ln_T_rel=("ln_T_rel", "mean"), haff=("haff", "mean"), omega0=("omega0", "mean")).reset_index()
-        g = g[g["t"] > 0]
-        x = g["t"] * g["omega0"]
-        row = table[table["alpha"] == a].iloc[0]
-        ax.loglog(x, np.exp(g["ln_T_rel"]), color=c, lw=1.2, label=f"α = {a:g}: late β = {row['beta']:.3f} ± {row['beta_se']:.3f}")
-        ax.loglog(x, np.exp(g["haff"]), color=c, lw=0.8, ls=":")
-    for a, c in zip(alphas, colours(len(alphas))):
-        row = table[table["alpha"] == a].iloc[0]
-        if not (np.isfinite(row["t_from"]) and np.isfinite(row["t_to"])):
-            continue
-        ref = curves[curves["alpha"] == a].groupby("tau").mean(numeric_only=True)
-        x = ref["t"] * ref["omega0"]
-        xs = np.geomspace(row["t_from"], row["t_to"], 10)
-        y0 = float(np.exp(np.interp(math.log(row["t_from"]), np.log(np.maximum(x, 1e-300)), ref["ln_T_rel"])))
-        ax.loglog(xs, 1.6 * y0 * (xs / xs[0]) ** (-2 / 3), "--", color=c, lw=0.9)
-    ax.plot([], [], "k--", lw=0.9, label="t^(−2/3) over each late fit range (offset)")
-    ax.set_xlabel("t ω0 (physical time in initial collision times)")
-    ax.set_ylabel("T / T0")
-    ax.set_title("Cooling in physical time; dotted: Haff, T0/(1 + γ ω0 t)², with no free parameter", fontsize=7.5)
-    ax.legend(fontsize=6.5)
+    """T(t) on log-log axes with Haff's law and the late exponent, one panel per t_c."""
+    tcs = sorted(table["t_c"].unique())
+    fig, axes = figure(1, len(tcs), figsize=(4.0 * len(tcs), 3.6), sharey=True, squeeze=False)
+    for ax, t_c in zip(axes[0], tcs):
+        sub = curves[curves["t_c"] == t_c]
+        tab = table[table["t_c"] == t_c]
+        alphas = sorted(sub["alpha"].unique())
+        for a, c in zip(alphas, colours(len(alphas))):
+            s = sub[sub["alpha"] == a]
+            g = s.groupby("tau").agg(t=("t", "mean"), ln_T_rel=("ln_T_rel", "mean"), haff=("haff", "mean"), omega0=("omega0", "mean")).reset_index()
+            g = g[g["t"] > 0]
+            x = g["t"] * g["omega0"]
+            row = tab[tab["alpha"] == a].iloc[0]
+            ax.loglog(x, np.exp(g["ln_T_rel"]), color=c, lw=1.2, label=f"α = {a:g}: β = {row['beta']:.3f} ± {row['beta_se']:.3f}")
+            ax.loglog(x, np.exp(g["haff"]), color=c, lw=0.8, ls=":")
+            if np.isfinite(row["t_from"]) and np.isfinite(row["t_to"]):
+                xs = np.geomspace(row["t_from"], row["t_to"], 10)
+                y0 = float(np.exp(np.interp(math.log(row["t_from"]), np.log(np.maximum(x, 1e-300)), g["ln_T_rel"])))
+                ax.loglog(xs, 1.6 * y0 * (xs / xs[0]) ** (-2 / 3), "--", color=c, lw=0.9)
+        ax.plot([], [], "k--", lw=0.9, label="t^(−2/3) over the fit range (offset)")
+        ax.set_xlabel("t ω0 (initial collision times)")
+        ax.set_title(f"TC model, t_c = {t_c:g}: {100 * tab['regularized_fraction'].mean():.0f}% elastic", fontsize=8)
+        ax.legend(fontsize=6)
+    axes[0, 0].set_ylabel("T / T0")
+    fig.suptitle("Cooling in physical time (ring). Dotted: Haff, T0/(1 + γ ω0 t)², no free parameter; the late exponent depends on t_c", fontsize=8)
+    fig.tight_layout()
     save(fig, outputs)
 
 
