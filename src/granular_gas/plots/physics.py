@@ -83,7 +83,7 @@ def physical_time(curves, table, outputs):
         ax.set_title(f"TC model, t_c = {t_c:g}: {100 * tab['regularized_fraction'].mean():.0f}% elastic", fontsize=8)
         ax.legend(fontsize=6)
     axes[0, 0].set_ylabel("T / T0")
-    fig.suptitle("Cooling in physical time (ring). Dotted: Haff, T0/(1 + γ ω0 t)², no free parameter; the late exponent depends on t_c", fontsize=8)
+    fig.suptitle("Cooling in physical time (ring). Dotted: Haff, T0/(1 + γ ω0 t)², no free parameter; β: fitted over the last decade each run reached", fontsize=8)
     fig.tight_layout()
     save(fig, outputs)
 
