@@ -82,13 +82,16 @@ def test_a_figure_style_reruns_no_simulation(done):
         edit_quick(done, lambda c: c["figures"].pop("style"))
 
 
-def test_plotting_code_change_reruns_only_figures(done):
+def test_plotting_code_change_reruns_no_simulation(done):
     path = done / "src" / "granular_gas" / "plots" / "figures.py"
     text = path.read_text()
     path.write_text(text + "\n# a change\n")
     try:
         jobs = planned(done)
-        assert set(jobs) - {"all"} == set(FIGURES)
+        # the figures, and the light rules that tabulate and plot in one step
+        assert set(FIGURES) <= set(jobs)
+        for rule in ("warm_up", "simulate", "stiff_group", "numerics", "series", "haff_fits", "k_regression", "velocity", "clusters"):
+            assert rule not in jobs, rule
     finally:
         path.write_text(text)
 

@@ -208,12 +208,11 @@ def stiff_table(inputs, out, figure_outputs, log_path):
     stiff_matrix(table, figure_outputs)
 
 
-def numerics(spec, out, figure_outputs, log_path):
+def numerics(spec, out, log_path):
     """The engine's own error against run time (energy ledger; alpha = 1 against the exact solution)."""
     _logging(log_path)
     from .analysis.cases import describe_run, elastic_error
     from .driver import simulate
-    from .plots.accuracy import numerics as plot
 
     rows = []
     base = spec["ledger"]["base"]
@@ -228,9 +227,14 @@ def numerics(spec, out, figure_outputs, log_path):
                      "speeds_exact": bool(speeds), "energy_sum_drift_max": float(ds.attrs["energy_sum_drift_max"]), **describe_run(ds)})
     for r in rows:
         log.info("%s: events %d, ledger %.2e, position error %s, %.2f s", r["kind"], r["events"], r["energy_ledger_error"], r["position_error"], r["wall_time_s"])
-    table = pd.DataFrame(rows)
-    _write_csv(table, out)
-    plot(table, figure_outputs)
+    _write_csv(pd.DataFrame(rows), out)
+
+
+def numerics_figure(table_csv, figure_outputs, log_path):
+    _logging(log_path)
+    from .plots.accuracy import numerics as plot
+
+    plot(pd.read_csv(table_csv), figure_outputs)
 
 
 def regularization(variants, scene_specs, out, curves_out, figure_outputs, log_path):

@@ -40,18 +40,32 @@ rule numerics:
         warm=ancient(rules.warm_up.output.flag),
     output:
         table=report(f"{OUT}/tables/numerics_error.csv", caption="../report/numerics.rst", category="Accuracy"),
-        png=report(f"{OUT}/figures/numerics_error.png", caption="../report/numerics.rst", category="Accuracy"),
-        pdf=f"{OUT}/figures/numerics_error.pdf",
     log:
         f"{OUT}/logs/numerics.log",
     params:
         spec=config["numerics"],
         engine=ENGINE,
-        plots=PLOTS,
+        analysis=ANALYSIS,
     conda:
         ENV
     script:
         "../scripts/numerics.py"
+
+
+rule numerics_figure:
+    input:
+        table=rules.numerics.output.table,
+    output:
+        png=report(f"{OUT}/figures/numerics_error.png", caption="../report/numerics.rst", category="Accuracy"),
+        pdf=f"{OUT}/figures/numerics_error.pdf",
+    log:
+        f"{OUT}/logs/numerics_figure.log",
+    params:
+        plots=PLOTS,
+    conda:
+        ENV
+    script:
+        "../scripts/numerics_figure.py"
 
 
 rule regularization_convergence:

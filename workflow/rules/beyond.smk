@@ -1,18 +1,6 @@
 # Physics beyond the paper: why k < 1, molecular chaos, physical-time cooling,
 # and the shape of the velocity distribution.
 
-BEYOND = config.get("beyond", {})
-
-
-def series_groups(name):
-    """Series and per-seed run files of every (n, alpha) of an ensemble."""
-    ens = ensemble(name)
-    pts = gw.points(ens)
-    return [gw.series_path(OUT, name, n, a) for n, a in pts], [
-        [gw.run_path(OUT, name, n, a, s) for s in gw.seeds_for(ens, n)] for n, a in pts
-    ]
-
-
 rule k_windows:
     input:
         **{name: ensemble_series(name) for name in BEYOND["k_windows"]["ensembles"]},

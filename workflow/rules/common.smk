@@ -64,6 +64,7 @@ def _physical_time_variants():
 
 REG_VARIANTS = _regularization_variants()
 PHYSICAL_VARIANTS = _physical_time_variants()
+BEYOND = config.get("beyond", {})
 
 
 def _check_config():
@@ -122,6 +123,7 @@ localrules:
     summary,
     publish,
     stiff_table,
+    numerics_figure,
     regularization_convergence,
     error_vs_cpu,
     k_windows,
@@ -166,6 +168,15 @@ def run_runtime(wildcards, attempt):
     """Minutes for one run: at least 5, and 4 times the collisions at 10^7/s."""
     p = run_params(wildcards)
     return int(5 + 4 * p["n"] * p["tau_end"] / 2 / 1e7 / 60) * attempt
+
+
+def series_groups(name):
+    """Series and per-seed run files of every (n, alpha) of an ensemble."""
+    ens = ensemble(name)
+    pts = gw.points(ens)
+    return [gw.series_path(OUT, name, n, a) for n, a in pts], [
+        [gw.run_path(OUT, name, n, a, s) for s in gw.seeds_for(ens, n)] for n, a in pts
+    ]
 
 
 def benchmarks(names=None):

@@ -1,4 +1,4 @@
 # Thin: the work is granular_gas.jobs.numerics.
 from granular_gas import jobs
 
-jobs.numerics(snakemake.params.spec, snakemake.output.table, [snakemake.output.png, snakemake.output.pdf], snakemake.log[0])
+jobs.numerics(snakemake.params.spec, snakemake.output.table, snakemake.log[0])
