@@ -24,6 +24,10 @@ the measured occupancy.  It is scaled exactly with the clock when velocities
 are renormalised by a power of two, so bucket indices never change then.
 
 Ties (equal times) pop in increasing slot order, so runs are deterministic.
+
+The hot path (pop, push) is spelled out inside ``engine._events`` (numba
+reference-counts arrays passed to inlined helpers); this module holds the
+layout and the rare work: (re)building, re-tuning and starting a new year.
 """
 
 import numpy as np
