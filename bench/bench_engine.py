@@ -3,7 +3,7 @@
     python bench/bench_engine.py            # n = 10^2 ... 10^6, 3 runs each
     python bench/bench_engine.py --quick    # n = 10^2 ... 10^4
 
-Case (the paper's): alpha = 0.9, L = n, walls, uniform start, to tau = 20.
+Case (the paper's): alpha = 0.9, L = n, walls, uniform start, to tau = 20 (seeds 0, 1, ...).
 Each n runs in a fresh process, so its peak memory (max RSS, minus the
 process's RSS before the run) is its own; the engine's rate is the median of
 ``--reps`` runs with different seeds, after the kernels are loaded.  Compile
@@ -89,7 +89,7 @@ def baseline(name, n, max_events):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="n up to 10^4 only")
-    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--worker", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--json", help="also write the results to this file")
     args = ap.parse_args()
