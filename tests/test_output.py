@@ -92,3 +92,15 @@ def test_cli_writes_the_same_run(tmp_path):
 def test_cli_help():
     proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", "simulate", "--help"], capture_output=True, text=True)
     assert proc.returncode == 0 and "--tau-end" in proc.stdout
+
+
+def test_ring_final_state_restarts():
+    # on a ring the final state starts at the grain nearest 0, so it is a valid x0
+    ds = gg.simulate(n=200, length=200.0, alpha=0.95, boundary="periodic", tau_end=30, final_state=True, snapshot_tau=[30], seed=8)
+    x, v = ds.x_final.values, ds.v_final.values
+    assert np.all(np.diff(x) >= 0) and 0 <= x[0] and x[-1] < 200.0
+    # the same grains as the snapshot, up to the rotation of labels
+    np.testing.assert_array_equal(np.sort(x), np.sort(ds.x.values[0]))
+    np.testing.assert_array_equal(np.sort(v), np.sort(ds.v.values[0]))
+    again = gg.simulate(x0=x, v0=v, length=200.0, alpha=0.95, boundary="periodic", tau_end=1, record_tau=[0, 1])
+    assert np.isclose(float(again.ln_T[0]), float(ds.attrs["final_ln_T"]), rtol=1e-12)

@@ -299,33 +299,28 @@ class Run:
             return np.zeros(self.n)
         return self.v / math.sqrt(t_int)
 
-    def _positions(self):
+    def _unwrapped_positions(self):
+        """Positions of the grains in index order at the current time (on a ring, not folded)."""
         out = np.empty(self.n)
         E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, self.ring, out)
-        if self.ring:
-            out = np.mod(out, self.p.length)
-            out = np.sort(out)  # the seam may have moved
         return out
 
+    def _positions(self):
+        """Positions in index order; on a ring folded into [0, L)."""
+        x = self._unwrapped_positions()
+        return np.mod(x, self.p.length) if self.ring else x
+
     def _snapshot(self):
-        x = self._positions()
-        v = np.ldexp(self.v, -self.k)
+        xu = self._unwrapped_positions()
+        gap = np.diff(xu)
         if self.ring:
-            # keep grain identity: positions unwrapped in index order
-            xu = np.empty(self.n)
-            E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, True, xu)
-            gap = np.empty(self.n)
-            gap[:-1] = np.diff(xu)
-            gap[-1] = xu[0] + self.p.length - xu[-1]
-            x = np.mod(xu, self.p.length)
-        else:
-            gap = np.diff(x)
-        return x, v, np.maximum(gap, 0.0)
+            gap = np.append(gap, xu[0] + self.p.length - xu[-1])  # across the seam
+        x = np.mod(xu, self.p.length) if self.ring else xu
+        return x, np.ldexp(self.v, -self.k), np.maximum(gap, 0.0)
 
     def _collapse_cluster(self, grain):
         """The contiguous grains around ``grain`` that sit at one point."""
-        xu = np.empty(self.n)
-        E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, self.ring, xu)
+        xu = self._unwrapped_positions()
         tol = 1e-12 * self.p.length / self.n
         lo = grain
         while lo > 0 and xu[lo] - xu[lo - 1] <= tol:

@@ -90,13 +90,15 @@ def describe(run):
             "molecular-chaos prediction of -d ln T/d tau / (1 - alpha^2) = <|g|^3>/(4 T <|g|>)",
         )
     if p.final_state:
-        xf = run._positions() if not run.ring else None
+        xf = run._positions()
+        vf = np.ldexp(run.v, -run.k)
         if run.ring:
-            xu = np.empty(run.n)
-            E.positions_at(run.ef[E.E_T_NOW], run.rec, run.n, p.length, True, xu)
-            xf = np.mod(xu, p.length)
-        data_vars["x_final"] = _var("grain", xf, "final grain position")
-        data_vars["v_final"] = _var("grain", np.ldexp(run.v, -run.k), "final grain velocity")
+            # start the list at the grain nearest 0, so that positions increase
+            # and the state is a valid x0, v0 for a restart
+            first = int(np.argmin(xf))
+            xf, vf = np.roll(xf, -first), np.roll(vf, -first)
+        data_vars["x_final"] = _var("grain", xf, "final grain position (on a ring: from the grain nearest 0)")
+        data_vars["v_final"] = _var("grain", vf, "final grain velocity")
 
     ds = xr.Dataset(data_vars=data_vars, coords=coords)
     ds.attrs.update(_global_attributes(run))

@@ -170,18 +170,14 @@ class RunParameters:
         if tau_end is None and t_end is None and self.max_events is None and self.wall_time is None:
             _fail("tau_end", "given (or t_end, max_events or wall_time: something must end the run)", None)
 
-        if self.regularization == "tc":
-            if self.t_c is None:
-                _fail("t_c", "a finite number > 0 (physical time) with regularization='tc'", None)
-            set_("t_c", _positive("t_c", self.t_c))
-        elif self.t_c is not None:
-            _fail("t_c", "left out unless regularization='tc'", self.t_c)
-        if self.regularization == "cutoff":
-            if self.delta is None:
-                _fail("delta", "a finite number > 0 (velocity) with regularization='cutoff'", None)
-            set_("delta", _positive("delta", self.delta))
-        elif self.delta is not None:
-            _fail("delta", "left out unless regularization='cutoff'", self.delta)
+        for reg, name, what in (("tc", "t_c", "physical time"), ("cutoff", "delta", "velocity")):
+            value = getattr(self, name)
+            if self.regularization == reg:
+                if value is None:
+                    _fail(name, f"a finite number > 0 ({what}) with regularization={reg!r}", None)
+                set_(name, _positive(name, value))
+            elif value is not None:
+                _fail(name, f"left out unless regularization={reg!r}", value)
 
         for name in ("record_tau", "snapshot_tau", "histogram_tau", "moments_tau"):
             set_(name, _tau_grid(name, getattr(self, name), tau_end))

@@ -12,6 +12,13 @@ def _pm(x, e, digits=3):
     return f"{x:.{digits}f} ± {e:.{digits}f}" if math.isfinite(e) else f"{x:.{digits}f}"
 
 
+def _table(header, rows):
+    """Markdown table lines: a first text column, then right-aligned ones."""
+    lines = ["| " + " | ".join(header) + " |", "|---|" + "---:|" * (len(header) - 1)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return lines
+
+
 def readme_block(numbers):
     """Markdown quoting the fitted numbers."""
     lines = [BEGIN, ""]
@@ -44,14 +51,14 @@ def readme_block(numbers):
         lines.append("")
         windows = list(dict.fromkeys(r["window"] for r in numbers["k_windows"]))
         groups = list(dict.fromkeys((r["init"], r["boundary"]) for r in numbers["k_windows"]))
-        lines.append("| start, boundary | " + " | ".join(f"window '{w}'" for w in windows) + " |")
-        lines.append("|---|" + "---:|" * len(windows))
+        rows = []
         for init, boundary in groups:
-            cells = []
+            cells = [f"{init}, {boundary}"]
             for w in windows:
                 r = [x for x in numbers["k_windows"] if x["window"] == w and x["init"] == init and x["boundary"] == boundary]
                 cells.append(f"{r[0]['k']:.3f} ({r[0]['k_min']:.3f}–{r[0]['k_max']:.3f})" if r else "")
-            lines.append(f"| {init}, {boundary} | " + " | ".join(cells) + " |")
+            rows.append(cells)
+        lines += _table(["start, boundary"] + [f"window '{w}'" for w in windows], rows)
     if "chaos" in numbers:
         parts = [f"α = {r['alpha']:g}: starts at {r['initial_rate']:.3f}, parts from the prediction by 5% at τ = {r['tau_parted_5pct']:.3g}" for r in numbers["chaos"]]
         lines.append("")
@@ -60,15 +67,15 @@ def readme_block(numbers):
         lines.append("")
         lines.append("Late cooling T ~ t^(−β) over the last decade of t each run reached (Ben-Naim et al.: β = 2/3):")
         lines.append("")
-        lines.append("| t_c (TC) | " + " | ".join(f"α = {a:g}" for a in sorted({r['alpha'] for r in numbers['late_exponent']})) + " |")
         alphas = sorted({r["alpha"] for r in numbers["late_exponent"]})
-        lines.append("|---:|" + "---:|" * len(alphas))
+        rows = []
         for t_c in sorted({r["t_c"] for r in numbers["late_exponent"]}):
-            cells = []
+            cells = [f"{t_c:g}"]
             for a in alphas:
                 r = [x for x in numbers["late_exponent"] if x["t_c"] == t_c and x["alpha"] == a][0]
                 cells.append(f"{_pm(r['beta'], r['beta_se'])} (t ω0 {r['t_from']:.3g}–{r['t_to']:.3g}; {100 * r['regularized_fraction']:.0f}% elastic)")
-            lines.append(f"| {t_c:g} | " + " | ".join(cells) + " |")
+            rows.append(cells)
+        lines += _table(["t_c (TC)"] + [f"α = {a:g}" for a in alphas], rows)
     if "shape" in numbers:
         parts = [f"α = {r['alpha']:g}: P(0)/max P = {r['centre_over_peak']:.2f}, kurtosis {r['kurtosis']:.2f}" for r in numbers["shape"]]
         lines.append("")

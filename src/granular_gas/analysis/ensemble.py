@@ -10,6 +10,13 @@ import xarray as xr
 from ..output import open_run
 
 
+def _sd(values, columns):
+    """Standard deviation over seeds (rows) where ``columns`` has two or more seeds, else 0."""
+    out = np.zeros(values.shape[1])
+    out[columns] = np.nanstd(values[:, columns], axis=0, ddof=1)
+    return out
+
+
 def temperature_series(paths):
     """Per-seed and ensemble statistics of ln T(tau) for runs that differ only by seed.
 
@@ -34,10 +41,9 @@ def temperature_series(paths):
     count = np.sum(np.isfinite(ln_t), axis=0)
     ok = count > 0
     mean = np.full(tau.size, np.nan)
-    sd = np.zeros(tau.size)
     mean[ok] = np.nanmean(ln_t[:, ok], axis=0)
     multi = count > 1
-    sd[multi] = np.nanstd(ln_t[:, multi], axis=0, ddof=1)
+    sd = _sd(ln_t, multi)
     rel = np.exp(ln_t - ln_t[:, :1])  # T/T0 per seed
     ref = runs[0]
     collapsed = np.array([int(r.attrs["collapse_detected"]) for r in runs])
@@ -49,7 +55,7 @@ def temperature_series(paths):
             "ln_T_mean": ("tau", mean, {"long_name": "mean over seeds of ln T", "units": "1"}),
             "ln_T_sd": ("tau", sd, {"long_name": "standard deviation over seeds of ln T", "units": "1"}),
             "T_rel_mean": ("tau", np.nanmean(rel, axis=0), {"long_name": "mean over seeds of T/T0", "units": "1"}),
-            "T_rel_sd": ("tau", np.where(multi, np.nanstd(rel, axis=0, ddof=1) if len(runs) > 1 else 0.0, 0.0), {"long_name": "standard deviation over seeds of T/T0", "units": "1"}),
+            "T_rel_sd": ("tau", _sd(rel, multi), {"long_name": "standard deviation over seeds of T/T0", "units": "1"}),
             "count": ("tau", count.astype(np.int64), {"long_name": "seeds whose run reached tau", "units": "1"}),
             "collapsed": ("seed", collapsed.astype(np.int64), {"long_name": "1 if the run stopped at an inelastic collapse", "units": "1"}),
             "collapse_tau": ("seed", onset, {"long_name": "tau of the collapse onset (missing: no collapse)", "units": "1"}),
