@@ -430,7 +430,7 @@ def estimator_numbers(table, model=None, n_exponent=None, c_exponent=None):
 # -- (e) calibration against replicate scatter ------------------------------------------------
 
 
-def calibration_table(numbers, replicate="replicate"):
+def calibration_table(numbers):
     """Reported errors against the scatter of independent replicates; a DataFrame.
 
     ``numbers``: long rows (replicate, quantity, kind, value, se), e.g. the
