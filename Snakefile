@@ -13,10 +13,8 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
-include: "workflow/rules/haff.smk"
+include: "workflow/rules/studies.smk"
 include: "workflow/rules/figures.smk"
-include: "workflow/rules/accuracy.smk"
-include: "workflow/rules/beyond.smk"
 include: "workflow/rules/publish.smk"
 
 

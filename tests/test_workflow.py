@@ -28,6 +28,8 @@ def edit_quick(wd, change):
 
 
 FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
+PAPER_FIGURE_RULES = ["haff_figures", "clusters_figures", "velocity_figures"]
+SIMULATION_RULES = ("warm_up", "simulate", "stiff_group", "numerics")
 
 
 def test_quick_preset_runs_end_to_end(done):
@@ -56,6 +58,7 @@ def test_adding_an_alpha_runs_only_its_simulations(done):
         assert jobs["simulate"] == 4
         assert jobs["series"] == 2
         assert "warm_up" not in jobs and "velocity" not in jobs and "clusters" not in jobs
+        assert jobs["haff"] == 1 and jobs["haff_figures"] == 1
     finally:
         edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].remove(0.85))
     assert planned(done) == {}
@@ -66,8 +69,8 @@ def test_adding_a_seed_runs_only_that_seed(done):
     try:
         jobs = planned(done)
         assert jobs["simulate"] == 1
-        assert "series" not in jobs and "haff_fits" not in jobs
-        assert jobs["velocity"] == 1 and jobs["fig7_velocity_distributions"] == 1
+        assert "series" not in jobs and "haff" not in jobs
+        assert jobs["velocity"] == 1 and jobs["velocity_figures"] == 1
     finally:
         edit_quick(done, lambda c: c["ensembles"]["velocity"].__setitem__("min_seeds", 2))
 
@@ -76,24 +79,50 @@ def test_a_figure_style_reruns_no_simulation(done):
     edit_quick(done, lambda c: c["figures"].__setitem__("style", {"cmap": "plasma"}))
     try:
         jobs = planned(done)
-        assert "simulate" not in jobs and "series" not in jobs and "haff_fits" not in jobs
-        assert set(FIGURES) <= set(jobs)
+        assert "simulate" not in jobs and "series" not in jobs and "haff" not in jobs
+        assert set(PAPER_FIGURE_RULES) <= set(jobs)
     finally:
         edit_quick(done, lambda c: c["figures"].pop("style"))
 
 
-def test_plotting_code_change_reruns_no_simulation(done):
-    path = done / "src" / "granular_gas" / "plots" / "figures.py"
+def edited(done, relative, change):
+    """Dry-run plan after ``change(text) -> text`` of one source file (then restored)."""
+    path = done / "src" / "granular_gas" / relative
     text = path.read_text()
-    path.write_text(text + "\n# a change\n")
+    path.write_text(change(text))
     try:
-        jobs = planned(done)
-        # the figures, and the light rules that tabulate and plot in one step
-        assert set(FIGURES) <= set(jobs)
-        for rule in ("warm_up", "simulate", "stiff_group", "numerics", "series", "haff_fits", "k_regression", "velocity", "clusters"):
-            assert rule not in jobs, rule
+        return planned(done)
     finally:
         path.write_text(text)
+
+
+def test_plotting_code_change_reruns_only_figures(done):
+    jobs = edited(done, "plots/figures.py", lambda t: t + "\n# a change\n")
+    assert set(PAPER_FIGURE_RULES) <= set(jobs)
+    assert set(jobs) <= {r for r in jobs if r.endswith("_figures")} | {"all"}, jobs
+
+
+def test_a_study_render_reruns_only_the_readme_block(done):
+    jobs = edited(done, "studies/clusters.py", lambda t: t.replace('f"Figure 6: ', 'f"Figure six: '))
+    assert set(jobs) == {"readme_block", "all"}, jobs
+
+
+def test_a_study_compute_reruns_its_tables_figures_and_summary_only(done):
+    jobs = edited(done, "studies/clusters.py", lambda t: t.replace("    tables, runs, snapshot = [], [], None", "    tables, runs, snapshot = [], [], None  # a change"))
+    assert set(jobs) == {"clusters", "clusters_figures", "summarise", "summary", "readme_block", "all"}, jobs
+    assert jobs["summarise"] == 1
+
+
+def test_a_study_summary_reruns_no_table(done):
+    jobs = edited(done, "studies/velocity.py", lambda t: t.replace("def summarise(tables):", "def summarise(tables):  # a change"))
+    assert set(jobs) == {"summarise", "summary", "readme_block", "all"}, jobs
+
+
+def test_an_estimator_change_reruns_analysis_but_no_simulation(done):
+    jobs = edited(done, "analysis/haff.py", lambda t: t + "\n# a change\n")
+    assert "haff" in jobs and "haff_figures" in jobs
+    for rule in SIMULATION_RULES + ("series",):
+        assert rule not in jobs, rule
 
 
 def test_engine_change_reruns_every_simulation(done):

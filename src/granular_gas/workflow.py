@@ -17,10 +17,9 @@ import pathlib
 
 import numpy as np
 
-# which source files each kind of rule depends on (for Snakemake's params)
+# the source files a run depends on (for Snakemake's params); each study's
+# steps carry digests of their own sources (granular_gas.studies.digest)
 ENGINE_FILES = ("impl/*.py", "driver.py", "params.py", "output.py", "__init__.py")
-ANALYSIS_FILES = ("analysis/*.py", "workflow.py")
-PLOT_FILES = ("plots/*.py",)
 
 
 @functools.lru_cache(maxsize=None)
@@ -42,14 +41,6 @@ def source_digest(patterns):
 
 def engine_digest():
     return source_digest(ENGINE_FILES)
-
-
-def analysis_digest():
-    return source_digest(ANALYSIS_FILES)
-
-
-def plot_digest():
-    return source_digest(PLOT_FILES)
 
 
 def fmt(value):
@@ -138,9 +129,31 @@ def run_parameters(ens, n, alpha, seed):
     return kw
 
 
+# The one definition of the paths of runs and of (n, alpha) points; they are
+# also the rules' wildcard patterns.
+RUN_KEY = "{ensemble}/n~{n}/alpha~{alpha}/seed~{seed}"
+POINT_KEY = "{ensemble}/n~{n}/alpha~{alpha}"
+
+
+def run_key(ensemble, n, alpha, seed):
+    """The part of a run's path that names it: ``haff/n~1000/alpha~0.9/seed~3``."""
+    return RUN_KEY.format(ensemble=ensemble, n=fmt(n), alpha=fmt(alpha), seed=int(seed))
+
+
+def parse_run_path(path):
+    """(ensemble, n, alpha, seed) from any path ending in a run key (a run, its log or benchmark)."""
+    parts = pathlib.PurePath(path).parts
+    seed = parts[-1].split("~", 1)[1].split(".", 1)[0]
+    return parts[-4], int(parts[-3].split("~", 1)[1]), float(parts[-2].split("~", 1)[1]), int(seed)
+
+
 def run_path(outdir, ensemble, n, alpha, seed):
-    return f"{outdir}/runs/{ensemble}/n~{fmt(n)}/alpha~{fmt(alpha)}/seed~{seed}.nc"
+    return f"{outdir}/runs/{run_key(ensemble, n, alpha, seed)}.nc"
+
+
+def benchmark_path(outdir, ensemble, n, alpha, seed):
+    return f"{outdir}/benchmarks/simulate/{run_key(ensemble, n, alpha, seed)}.tsv"
 
 
 def series_path(outdir, ensemble, n, alpha):
-    return f"{outdir}/series/{ensemble}/n~{fmt(n)}/alpha~{fmt(alpha)}.nc"
+    return f"{outdir}/series/{POINT_KEY.format(ensemble=ensemble, n=fmt(n), alpha=fmt(alpha))}.nc"

@@ -1,4 +1,7 @@
 # Configuration checks and every helper and input function of the rules.
+import os
+
+import granular_gas.studies as gs
 import granular_gas.workflow as gw
 from granular_gas.params import ParameterError, RunParameters
 from snakemake.exceptions import WorkflowError
@@ -10,8 +13,6 @@ validate(config, "../schemas/config.schema.yaml")
 OUT = config["outdir"]
 ENV = "../envs/granular-gas.yaml"  # for --use-conda; relative to the rule files
 ENGINE = gw.engine_digest()
-ANALYSIS = gw.analysis_digest()
-PLOTS = gw.plot_digest()
 STYLE = config["figures"].get("style", {})
 
 
@@ -106,37 +107,12 @@ def _check_config():
 _check_config()
 
 
-# light steps run where snakemake runs, not as cluster jobs
-localrules:
-    all,
-    series,
-    haff_fits,
-    k_regression,
-    fig2_temperature,
-    fig3_log_temperature,
-    fig4_haff_fit,
-    fig5_k_vs_n,
-    clusters,
-    fig6_clusters,
-    velocity,
-    fig7_velocity_distributions,
-    summary,
-    publish,
-    stiff_table,
-    numerics_figure,
-    regularization_convergence,
-    error_vs_cpu,
-    k_windows,
-    chaos,
-    physical_time,
-    velocity_shape,
-
-
 wildcard_constraints:
     n=r"\d+",
     alpha=r"[0-9.e+-]+",
     seed=r"\d+",
     ensemble=r"[A-Za-z0-9_.+-]+",
+    study="|".join(gs.STUDIES),
 
 
 def run_params(wildcards):
@@ -181,7 +157,7 @@ def series_groups(name):
 
 def benchmarks(names=None):
     names = list(config["ensembles"]) if names is None else names
-    return [f"{OUT}/benchmarks/simulate/{name}/n~{gw.fmt(n)}/alpha~{gw.fmt(a)}/seed~{s}.tsv" for name in names for n, a, s in gw.runs(ensemble(name))]
+    return [gw.benchmark_path(OUT, name, n, a, s) for name in names for n, a, s in gw.runs(ensemble(name))]
 
 
 def stiff_groups():
@@ -210,16 +186,87 @@ def regularization_variants():
     return [(scene, model, value, ensemble_runs(name)) for scene, model, value, name in REG_VARIANTS]
 
 
-ACCURACY_FIGURES = ["stiff_cases", "numerics_error", "regularization_convergence", "error_vs_cpu"]
-BEYOND_FIGURES = ["k_windows", "molecular_chaos", "physical_time", "velocity_shape"]
-ACCURACY_TARGETS = [f"{OUT}/figures/{f}.{ext}" for f in ACCURACY_FIGURES + BEYOND_FIGURES for ext in ("png", "pdf")]
-FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
+# -- the studies: where each one's tables and figures live ---------------------
+# table name -> file (tables/<file>.csv); the study's compute returns these names
+TABLES = {
+    "haff": {"fits": "haff_fits", "k": "k_vs_n", "curves": "temperature_curves", "onsets": "collapse_onsets"},
+    "clusters": {"clusters": "clusters", "snapshot": "cluster_snapshot", "runs": "cluster_runs"},
+    "velocity": {"distributions": "velocity_distributions", "runs": "velocity_runs"},
+    "k_windows": {"k": "k_windows"},
+    "chaos": {"rates": "chaos_rates", "prediction": "chaos_prediction", "onsets": "chaos_onsets"},
+    "late": {"curves": "physical_time_curves", "exponents": "late_exponent"},
+    "shape": {"shape": "velocity_shape", "distributions": "velocity_shape_distributions"},
+    "regularization": {"convergence": "regularization_convergence", "curves": "regularization_curves", "sizes": "regularization_cluster_sizes"},
+    "stiff": {"cases": "stiff_cases"},
+    "numerics": {"error": "numerics_error"},
+    "cost": {"gamma": "gamma_error_vs_cpu", "k": "k_error_vs_cpu", "soonest": "soonest"},
+}
+# figure key (the study's plot) -> (file under figures/, caption, report category)
+FIGURES = {
+    "haff": {
+        "fig2": ("fig2_temperature", "fig2.rst", "Figures"),
+        "fig3": ("fig3_log_temperature", "fig3.rst", "Figures"),
+        "fig4": ("fig4_haff_fit", "fig4.rst", "Figures"),
+        "fig5": ("fig5_k_vs_n", "fig5.rst", "Figures"),
+    },
+    "clusters": {"fig6": ("fig6_clusters", "fig6.rst", "Figures")},
+    "velocity": {"fig7": ("fig7_velocity_distributions", "fig7.rst", "Figures")},
+    "k_windows": {"k_windows": ("k_windows", "k_windows.rst", "Beyond the paper")},
+    "chaos": {"molecular_chaos": ("molecular_chaos", "chaos.rst", "Beyond the paper")},
+    "late": {"physical_time": ("physical_time", "physical_time.rst", "Beyond the paper")},
+    "shape": {"velocity_shape": ("velocity_shape", "velocity_shape.rst", "Beyond the paper")},
+    "regularization": {"regularization_convergence": ("regularization_convergence", "regularization.rst", "Accuracy")},
+    "stiff": {"stiff_cases": ("stiff_cases", "stiff_cases.rst", "Accuracy")},
+    "numerics": {"numerics_error": ("numerics_error", "numerics.rst", "Accuracy")},
+    "cost": {"error_vs_cpu": ("error_vs_cpu", "error_vs_cpu.rst", "Accuracy")},
+}
+# the first table of a study goes into the report with the study's first caption
+ACTIVE = [s for s in gs.STUDIES if s in TABLES]
+
+
+def tables_of(study):
+    """{table name: path} of a study's compute outputs."""
+    return {name: f"{OUT}/tables/{stem}.csv" for name, stem in TABLES[study].items()}
+
+
+def table_outputs(study):
+    """The compute rule's outputs; the first table appears in the report."""
+    out = tables_of(study)
+    first = next(iter(out))
+    caption = next(iter(FIGURES[study].values()))[1]
+    out[first] = report(out[first], caption=f"../report/{caption}", category="Tables")
+    return out
+
+
+def figure_files(study):
+    return [f"{OUT}/figures/{stem}.{ext}" for stem, _, _ in FIGURES[study].values() for ext in ("png", "pdf")]
+
+
+def figure_outputs(study):
+    """The plot rule's outputs: key_png (in the report) and key_pdf per figure."""
+    out = {}
+    for key, (stem, caption, category) in FIGURES[study].items():
+        out[f"{key}_png"] = report(f"{OUT}/figures/{stem}.png", caption=f"../report/{caption}", category=category)
+        out[f"{key}_pdf"] = f"{OUT}/figures/{stem}.pdf"
+    return out
+
+
+def study_tables(wildcards):
+    return tables_of(wildcards.study)
+
+
+def summarise_digest(wildcards):
+    return gs.digest(wildcards.study, "summarise")
+
+
+RENDER_DIGEST = "".join(gs.digest(s, "render") for s in ACTIVE)
+SUMMARIES = [f"{OUT}/summaries/{s}.json" for s in ACTIVE]
+GALLERY = [f for s in ACTIVE for f in figure_files(s) if f.endswith(".png")]
 
 
 def all_targets(wildcards):
-    targets = [f"{OUT}/figures/{f}.{ext}" for f in FIGURES for ext in ("png", "pdf")]
-    targets += [f"{OUT}/tables/haff_fits.csv", f"{OUT}/tables/k_vs_n.csv", f"{OUT}/tables/clusters.csv", f"{OUT}/summary.json"]
-    targets += ACCURACY_TARGETS
+    targets = [f for s in ACTIVE for f in figure_files(s)]
+    targets += [f"{OUT}/summary.json", f"{OUT}/readme_block.md", f"{OUT}/timings.json"]
     if config.get("publish"):
         targets.append(f"{OUT}/published.flag")
     return targets

@@ -1,47 +1,90 @@
-# The numbers quoted in the README and captions, and the committed gallery.
+# The numbers quoted in the README: each study's summary, their merge, the
+# README block (the studies' renders), and the committed gallery.
+
+
+rule summarise:
+    input:
+        unpack(study_tables),
+    output:
+        f"{OUT}/summaries/{{study}}.json",
+    log:
+        f"{OUT}/logs/summaries/{{study}}.log",
+    params:
+        step="summarise",
+        study="{study}",
+        code=summarise_digest,
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
 
 
 rule summary:
     input:
-        k=rules.k_regression.output[0],
-        fits=rules.haff_fits.output[0],
-        clusters=rules.clusters.output[0],
-        velocity=rules.velocity.output[0],
-        stiff=rules.stiff_table.output.table,
-        numerics=rules.numerics.output.table,
-        soonest=rules.error_vs_cpu.output.soonest,
-        k_windows=rules.k_windows.output.table,
-        late=rules.physical_time.output.exponents,
-        chaos=rules.chaos.output.rates,
-        chaos_prediction=rules.chaos.output.prediction,
-        shape=rules.velocity_shape.output.table,
-        regularization=rules.regularization_convergence.output.table,
-        benchmarks=benchmarks(),
+        SUMMARIES,
     output:
         report(f"{OUT}/summary.json", caption="../report/summary.rst", category="Tables"),
     log:
         f"{OUT}/logs/summary.log",
     params:
-        analysis=ANALYSIS,
+        step="merge",
+    localrule: True
     conda:
         ENV
     script:
-        "../scripts/summary.py"
+        "../scripts/step.py"
+
+
+rule readme_block:
+    input:
+        SUMMARIES,
+    output:
+        f"{OUT}/readme_block.md",
+    log:
+        f"{OUT}/logs/readme_block.log",
+    params:
+        step="render",
+        code=RENDER_DIGEST,
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule timings:
+    # machine-dependent, so kept out of the published block
+    input:
+        benchmarks(),
+    output:
+        f"{OUT}/timings.json",
+    log:
+        f"{OUT}/logs/timings.log",
+    params:
+        step="timings",
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
 
 
 rule publish:
     # refreshes docs/figures/*.png and the README's results block (publish: true)
     input:
-        figures=[f"{OUT}/figures/{f}.png" for f in FIGURES + ACCURACY_FIGURES + BEYOND_FIGURES],
-        summary=rules.summary.output[0],
+        figures=GALLERY,
+        block=rules.readme_block.output[0],
     output:
+        gallery=[f"docs/figures/{os.path.basename(p)}" for p in GALLERY],
         flag=f"{OUT}/published.flag",
     log:
         f"{OUT}/logs/publish.log",
     params:
-        gallery="docs/figures",
+        step="publish",
         readme="README.md",
+    localrule: True
     conda:
         ENV
     script:
-        "../scripts/publish.py"
+        "../scripts/step.py"

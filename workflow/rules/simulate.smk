@@ -1,4 +1,5 @@
-# Simulation: one job per (ensemble, n, alpha, seed) -> a netCDF file.
+# Simulation: one job per (ensemble, n, alpha, seed) -> a netCDF file; the
+# ensemble series of every (n, alpha).
 
 
 rule warm_up:
@@ -9,11 +10,12 @@ rule warm_up:
     log:
         f"{OUT}/logs/warm_up.log",
     params:
+        step="warm_up",
         engine=ENGINE,
     conda:
         ENV
     script:
-        "../scripts/warm_up.py"
+        "../scripts/step.py"
 
 
 rule simulate:
@@ -21,12 +23,13 @@ rule simulate:
         # ancient: the flag's age must not rerun finished simulations
         warm=ancient(rules.warm_up.output.flag),
     output:
-        nc=f"{OUT}/runs/{{ensemble}}/n~{{n}}/alpha~{{alpha}}/seed~{{seed}}.nc",
+        nc=f"{OUT}/runs/{gw.RUN_KEY}.nc",
     log:
-        f"{OUT}/logs/simulate/{{ensemble}}/n~{{n}}/alpha~{{alpha}}/seed~{{seed}}.log",
+        f"{OUT}/logs/simulate/{gw.RUN_KEY}.log",
     benchmark:
-        f"{OUT}/benchmarks/simulate/{{ensemble}}/n~{{n}}/alpha~{{alpha}}/seed~{{seed}}.tsv"
+        f"{OUT}/benchmarks/simulate/{gw.RUN_KEY}.tsv"
     params:
+        step="simulate",
         run=run_params,
         engine=ENGINE,
     resources:
@@ -35,19 +38,40 @@ rule simulate:
     conda:
         ENV
     script:
-        "../scripts/simulate.py"
+        "../scripts/step.py"
 
 
 rule series:
     input:
         seed_runs,
     output:
-        f"{OUT}/series/{{ensemble}}/n~{{n}}/alpha~{{alpha}}.nc",
+        f"{OUT}/series/{gw.POINT_KEY}.nc",
     log:
-        f"{OUT}/logs/series/{{ensemble}}/n~{{n}}/alpha~{{alpha}}.log",
+        f"{OUT}/logs/series/{gw.POINT_KEY}.log",
     params:
-        analysis=ANALYSIS,
+        step="series",
+        code=gw.source_digest(("analysis/ensemble.py",)),
+    localrule: True
     conda:
         ENV
     script:
-        "../scripts/series.py"
+        "../scripts/step.py"
+
+
+rule stiff_group:
+    # an engine step: each job runs the stiff cases of one boundary x regularisation
+    input:
+        warm=ancient(rules.warm_up.output.flag),
+    output:
+        f"{OUT}/tables/stiff/{{group}}.csv",
+    log:
+        f"{OUT}/logs/stiff/{{group}}.log",
+    params:
+        step="stiff_group",
+        cases=stiff_cases_of,
+        engine=ENGINE,
+        code=gs.digest("stiff", "compute"),
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"

@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..output import open_run
 from .clusters import find_clusters
 from .distributions import kurtosis_from_histogram
 
@@ -19,9 +18,8 @@ def _mean_se(values):
     return float(v.mean()), float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else 0.0
 
 
-def variant_row(model, value, paths, gap_fraction=0.1, min_grains=10, kurtosis_tau=()):
-    """Observables of one (model, parameter) variant, mean and error over its seeds."""
-    runs = [open_run(p) for p in paths]
+def variant_row(model, value, runs, gap_fraction=0.1, min_grains=10, kurtosis_tau=()):
+    """Observables of one (model, parameter) variant (its run Datasets), mean and error over its seeds."""
     reached = [r.attrs["status"] == "tau_end" for r in runs]
     row = {
         "model": model, "parameter": float(value), "seeds": len(runs), "reached_tau_end": int(sum(reached)),

@@ -85,15 +85,3 @@ def soonest(table, error_column, targets):
         else:
             out.append({"target": target, "n": 0, "seeds": 0, "cpu_s": 0.0, "reached": False})
     return pd.DataFrame(out)
-
-
-def cpu_times(benchmarks):
-    """{(n, alpha, seed): seconds} from benchmark TSV paths of the form .../n~N/alpha~A/seed~S.tsv."""
-    out = {}
-    for path in benchmarks:
-        parts = str(path).replace("\\", "/").split("/")
-        n = int(parts[-3].split("~")[1])
-        alpha = float(parts[-2].split("~")[1])
-        seed = int(parts[-1].split("~")[1].split(".")[0])
-        out[(n, alpha, seed)] = float(pd.read_csv(path, sep="\t")["cpu_time"].iloc[0])
-    return out

@@ -5,12 +5,10 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..output import open_run
 
 
-def pooled_histograms(paths):
-    """Histograms of v/sqrt(T) pooled over seeds, as probability densities."""
-    runs = [open_run(p) for p in paths]
+def pooled_histograms(runs):
+    """Histograms of v/sqrt(T) pooled over seeds (run Datasets), as probability densities."""
     taus = runs[0]["histogram_tau"].values
     counts = []
     for r in runs:

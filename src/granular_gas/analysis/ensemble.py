@@ -18,13 +18,15 @@ def _sd(values, columns):
 
 
 def temperature_series(paths):
-    """Per-seed and ensemble statistics of ln T(tau) for runs that differ only by seed.
+    """Per-seed and ensemble statistics of ln T(tau) for runs that differ only by seed
+    (``paths``: run files, or run Datasets already open).
 
     Runs that stopped early (at a collapse) are shorter; ``count`` says how
     many seeds reached each tau, and the statistics at a tau use those seeds
     only.  Per-seed values past a run's end are missing (netCDF fill value).
     """
-    runs = [open_run(p) for p in paths]
+    runs = [p if isinstance(p, xr.Dataset) else open_run(p) for p in paths]
+    paths = [f"seed {int(p.attrs['seed'])}" if isinstance(p, xr.Dataset) else str(p) for p in paths]
     if not runs:
         raise ValueError("temperature_series needs at least one run")
     longest = max(runs, key=lambda r: r.sizes.get("tau", 0))

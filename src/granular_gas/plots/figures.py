@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from ..theory import K_GAUSSIAN, K_UNIFORM
 from .style import colours, figure, save
 
 
@@ -13,44 +14,40 @@ def _alpha_label(a):
     return f"α = {a:g}"
 
 
-def temperature(series, outputs, log=False, fits=None, style=None):
+def temperature(curves, onsets, fits, outputs, log=False, style=None):
     """Figures 2 (T/T0 against tau) and 3 (ln T against tau, with the Haff fits).
 
-    ``series``: list of ensemble series (one per alpha, same n).  Bands are
-    the seed-to-seed standard deviation; a cross marks each run's collapse.
+    ``curves``: the haff study's temperature curves (one n, every alpha);
+    bands are the seed-to-seed standard deviation; a cross marks each run's
+    collapse onset.
     """
-    series = sorted(series, key=lambda s: float(s.attrs["alpha"]))
+    alphas = sorted(curves["alpha"].unique())
     fig, ax = figure(figsize=(5.2, 3.6))
-    cols = colours(len(series), (style or {}).get("cmap", "viridis"))
-    for s, col in zip(series, cols):
-        a = float(s.attrs["alpha"])
-        tau = s["tau"].values
-        ok = s["count"].values > 0
+    cols = colours(len(alphas), (style or {}).get("cmap", "viridis"))
+    n = int(curves["n"].iloc[0])
+    for a, col in zip(alphas, cols):
+        c = curves[curves["alpha"] == a]
+        tau = c["tau"].values
         if log:
-            y = s["ln_T_mean"].values - s["ln_T_mean"].values[0]
-            sd = s["ln_T_sd"].values
+            y, sd = c["ln_T_rel_mean"].values, c["ln_T_sd"].values
         else:
-            y = s["T_rel_mean"].values
-            sd = s["T_rel_sd"].values
-        ax.plot(tau[ok], y[ok], color=col, lw=1.3, label=_alpha_label(a))
-        ax.fill_between(tau[ok], (y - sd)[ok], (y + sd)[ok], color=col, alpha=0.25, lw=0)
-        onsets = s["collapse_tau"].values
-        onsets = onsets[np.isfinite(onsets)]
-        if onsets.size:
-            yi = np.interp(onsets, tau[ok], y[ok])
-            ax.plot(onsets, yi, "x", color=col, ms=5, mew=1.2)
+            y, sd = c["T_rel_mean"].values, c["T_rel_sd"].values
+        ax.plot(tau, y, color=col, lw=1.3, label=_alpha_label(a))
+        ax.fill_between(tau, y - sd, y + sd, color=col, alpha=0.25, lw=0)
+        o = onsets[(onsets["alpha"] == a) & (onsets["n"] == n)]["collapse_tau"].values
+        if o.size:
+            ax.plot(o, np.interp(o, tau, y), "x", color=col, ms=5, mew=1.2)
         if log:
-            ax.plot(tau[ok], -(1 - a * a) * tau[ok], ls=":", color=col, lw=0.9)
+            ax.plot(tau, -(1 - a * a) * tau, ls=":", color=col, lw=0.9)
             if fits is not None:
-                row = fits[(fits["alpha"] == a) & (fits["n"] == int(s.attrs["n"]))]
+                row = fits[(fits["alpha"] == a) & (fits["n"] == n)]
                 if len(row) and np.isfinite(row["two_gamma"].iloc[0]):
                     r = row.iloc[0]
                     t = np.linspace(r["window_tau_start"], r["window_tau_end"], 20)
                     ax.plot(t, -r["two_gamma"] * t, color="k", lw=2.2, alpha=0.45, solid_capstyle="butt")
-    n = int(series[0].attrs["n"])
-    seeds = int(series[0].sizes["seed"])
+    seeds = int(curves["seeds"].iloc[0])
     if log:
-        lo = min(float(np.nanmin(s["ln_T_mean"].values - s["ln_T_mean"].values[0])) for s in series)
+        lo = float(curves["ln_T_rel_mean"].min())
         ax.set_ylim(max(lo * 1.05, -12), 0.3)
         ax.set_ylabel("ln (T / T0)")
         ax.set_title(f"Figure 3: ln T(τ); n = {n}, L = n, {seeds} seeds. dotted: Haff with k = 1; grey: fit window")
@@ -59,8 +56,7 @@ def temperature(series, outputs, log=False, fits=None, style=None):
         ax.set_ylim(0, 1.02)
         ax.set_title(f"Figure 2: T(τ), lin-lin; n = {n}, L = n, {seeds} seeds (band: ±1 sd)")
     ax.set_xlabel("τ = 2N/n (collisions per grain)")
-    tmax = max(float(s["tau"].values[s["count"].values > 0][-1]) for s in series)
-    ax.set_xlim(0, tmax)
+    ax.set_xlim(0, float(curves["tau"].max()))
     ax.legend(ncol=2, title="× collapse onset")
     save(fig, outputs)
 
@@ -77,8 +73,8 @@ def haff_fit(fits, ktab, outputs, style=None):
         ax.errorbar(g["alpha"] ** 2, g["two_gamma"], yerr=g["two_gamma_se"], fmt="o", ms=3.5, color=col, capsize=2,
                     label=f"n = {n:,}: k = {kr['k']:.4f} ± {kr['k_se']:.4f}")
         ax.plot(a2, kr["k"] * (1 - a2), color=col, lw=0.8)
-    ax.plot(a2, 1 - a2, "k--", lw=1, label="Haff, k = 1: 2γ = 1 − α²")
-    ax.plot(a2, 0.9 * (1 - a2), "k:", lw=1, label="molecular chaos, uniform start: k = 0.9")
+    ax.plot(a2, K_GAUSSIAN * (1 - a2), "k--", lw=1, label=f"Haff, k = {K_GAUSSIAN:g}: 2γ = 1 − α²")
+    ax.plot(a2, K_UNIFORM * (1 - a2), "k:", lw=1, label=f"molecular chaos, uniform start: k = {K_UNIFORM:g}")
     ax.set_xlabel("α²")
     ax.set_ylabel("2γ  (fitted: ln T = ln T0 − 2γτ)")
     lo = float((fits["alpha"] ** 2).min())
@@ -94,8 +90,8 @@ def k_vs_n(ktab, outputs, style=None):
     """Figure 5: k against n with error bars and the kinetic-theory lines."""
     fig, ax = figure(figsize=(5.2, 3.4))
     ax.errorbar(ktab["n"], ktab["k"], yerr=ktab["k_se"], fmt="o-", color=colours(1)[0], ms=4, capsize=3, label="this work (fit of 2γ vs 1 − α²)")
-    ax.axhline(1.0, color="k", ls="--", lw=1, label="Haff / Gaussian start: k = 1")
-    ax.axhline(0.9, color="k", ls=":", lw=1, label="molecular chaos, uniform start: k = 0.9")
+    ax.axhline(K_GAUSSIAN, color="k", ls="--", lw=1, label=f"Haff / Gaussian start: k = {K_GAUSSIAN:g}")
+    ax.axhline(K_UNIFORM, color="k", ls=":", lw=1, label=f"molecular chaos, uniform start: k = {K_UNIFORM:g}")
     ax.set_xscale("log")
     ax.set_xlabel("n (grains)")
     ax.set_ylabel("k")
@@ -107,15 +103,15 @@ def k_vs_n(ktab, outputs, style=None):
     save(fig, outputs)
 
 
-def clusters(snapshot, table, outputs, regularization_note, style=None):
+def clusters(snapshot, table, run, outputs, regularization_note, style=None):
     """Figure 6: gaps (top) and velocities (bottom) of every grain, clusters shaded."""
     fig, (top, bottom) = figure(2, 1, figsize=(6.4, 4.6), sharex=True)
     x = snapshot["x"].values
     v = snapshot["v"].values
-    gap = snapshot["gap"].values
+    gap = snapshot["gap_right"].values[:-1]  # the last grain has no right neighbour
     n = x.size
     idx = np.arange(n)
-    mean_gap = float(snapshot.attrs["length"]) / n
+    mean_gap = float(run["length"]) / n
     rel = gap / mean_gap
     floor = 1e-12  # gaps inside a cluster can be as small as round-off; show them at a floor
     below = rel < floor
@@ -132,42 +128,43 @@ def clusters(snapshot, table, outputs, regularization_note, style=None):
     for _, row in table.iterrows():
         for ax in (top, bottom):
             ax.axvspan(row["first_grain"], row["last_grain"], color="tab:orange", alpha=0.25, lw=0)
-    tau = float(snapshot["snapshot_tau"].values)
+    tau = float(snapshot["tau"].iloc[0])
     top.set_title(
-        f"Figure 6: snapshot at τ = {tau:g}; n = {n}, L = {float(snapshot.attrs['length']):g}, α = {float(snapshot.attrs['alpha']):g}; "
+        f"Figure 6: snapshot at τ = {tau:g}; n = {n}, L = {float(run['length']):g}, α = {float(run['alpha']):g}; "
         f"{len(table)} clusters shaded\n{regularization_note}",
         fontsize=8,
     )
     save(fig, outputs)
 
 
-def velocity_distributions(pooled, outputs, regularization_note, style=None):
+def velocity_distributions(distributions, run, outputs, regularization_note, style=None):
     """Figure 7: distributions of v/sqrt(T) at several tau, with a Gaussian of the same variance."""
-    taus = pooled["histogram_tau"].values
-    k = taus.size
+    taus = sorted(distributions["tau"].unique())
+    k = len(taus)
     cols = 4 if k > 6 else max(k, 1)
     rows = int(math.ceil(k / cols))
     fig, axes = figure(rows, cols, figsize=(1.9 * cols + 0.6, 1.7 * rows + 1.0), sharex=True, sharey=True, squeeze=False)
-    c = pooled["c"].values
-    gauss = np.exp(-0.5 * c**2) / math.sqrt(2 * math.pi)
+    first_seeds = int(distributions[distributions["tau"] == taus[0]]["seeds"].iloc[0]) if k else 0
+    top = float(np.nanmax(distributions["density"].values)) if k else 1.0
     for i, ax in enumerate(axes.flat):
         if i >= k:
             ax.set_visible(False)
             continue
-        d = pooled["density"].values[i]
-        ax.step(c, d, where="mid", color=colours(1)[0], lw=1.1)
-        ax.plot(c, gauss, "k--", lw=0.8)
-        seeds = int(pooled["seeds"].values[i])
-        ax.set_title(f"τ = {taus[i]:g}" + ("" if seeds == int(pooled["seeds"].values[0]) else f" ({seeds} seeds)"))
-        ax.set_ylim(0, max(0.75, float(np.nanmax(pooled["density"].values)) * 1.05))
+        d = distributions[distributions["tau"] == taus[i]]
+        c = d["c"].values
+        ax.step(c, d["density"].values, where="mid", color=colours(1)[0], lw=1.1)
+        ax.plot(c, np.exp(-0.5 * c**2) / math.sqrt(2 * math.pi), "k--", lw=0.8)
+        seeds = int(d["seeds"].iloc[0])
+        ax.set_title(f"τ = {taus[i]:g}" + ("" if seeds == first_seeds else f" ({seeds} seeds)"))
+        ax.set_ylim(0, max(0.75, top * 1.05))
     for ax in axes[-1]:
         ax.set_xlabel("v / √T")
     for ax in axes[:, 0]:
         ax.set_ylabel("P")
     height = 1.7 * rows + 1.0
     fig.suptitle(
-        f"Figure 7: velocity distributions; α = {float(pooled.attrs['alpha']):g}, n = {int(pooled.attrs['n'])}, "
-        f"L = {float(pooled.attrs['length']):g}; dashed: Gaussian of the same variance\n{regularization_note}",
+        f"Figure 7: velocity distributions; α = {float(run['alpha']):g}, n = {int(run['n'])}, "
+        f"L = {float(run['length']):g}; dashed: Gaussian of the same variance\n{regularization_note}",
         fontsize=8, y=1 - 0.05 / height, va="top",
     )
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / height))

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from ..theory import BETA_STICKY, K_GAUSSIAN, K_UNIFORM, KURTOSIS_GAUSSIAN, KURTOSIS_UNIFORM
 from .style import colours, figure, save
 
 
@@ -21,15 +22,15 @@ def k_windows(table, outputs):
             s = t[(t["init"] == init) & (t["boundary"] == boundary)].sort_values("n")
             ax.errorbar(s["n"], s["k"], yerr=s["k_se"], fmt="o-" if boundary == "walls" else "s--", color=c, ms=3.5, capsize=2,
                         label=f"{init}, {boundary}")
-        ax.axhline(1.0, color="k", ls="--", lw=0.8)
-        ax.axhline(0.9, color="k", ls=":", lw=0.8)
+        ax.axhline(K_GAUSSIAN, color="k", ls="--", lw=0.8)
+        ax.axhline(K_UNIFORM, color="k", ls=":", lw=0.8)
         ax.set_xscale("log")
         d0, d1 = float(t["depth_start"].iloc[0]), float(t["depth_end"].iloc[0])
         ax.set_title(f"window '{w}': ln(T0/T) from {d0:g} to {d1:g}", fontsize=8)
         ax.set_xlabel("n")
     axes[0, 0].set_ylabel("k (slope of 2γ against 1 − α²)")
     axes[0, 0].legend(fontsize=6.5)
-    fig.suptitle("k is set by the initial distribution and the fit window, not by n (dashed: k = 1, Gaussian; dotted: 0.9, uniform)", fontsize=8)
+    fig.suptitle(f"k against n, by start, boundary and fit window (dashed: k = {K_GAUSSIAN:g}, Gaussian start; dotted: {K_UNIFORM:g}, uniform start)", fontsize=8)
     fig.tight_layout()
     save(fig, outputs)
 
@@ -48,12 +49,12 @@ def chaos(rates, preds, onsets, outputs):
             ax.plot(p["tau"], p["prediction"] / c, "o", color="tab:blue", ms=3, label="molecular chaos, from the\nmeasured distribution")
         for k, x in enumerate(onsets.get(a, [])):
             ax.axvline(x, color="tab:red", lw=0.8, alpha=0.6, label="collapse onset" if k == 0 else None)
-        ax.axhline(0.9, color="0.5", ls=":", lw=0.8)
+        ax.axhline(K_UNIFORM, color="0.5", ls=":", lw=0.8)
         ax.set_xlabel("τ")
         ax.set_ylabel("cooling rate / (1 − α²)")
         ax.set_title(f"α = {a:g}")
         ax.legend(fontsize=6)
-    fig.suptitle("Molecular chaos: where the measured rate leaves the prediction, correlations have set in (ring, uniform start)", fontsize=8)
+    fig.suptitle("Molecular chaos: the measured cooling rate, its collision average, and the prediction from the measured distribution", fontsize=8)
     fig.tight_layout()
     save(fig, outputs)
 
@@ -77,19 +78,21 @@ def physical_time(curves, table, outputs):
             if np.isfinite(row["t_from"]) and np.isfinite(row["t_to"]):
                 xs = np.geomspace(row["t_from"], row["t_to"], 10)
                 y0 = float(np.exp(np.interp(math.log(row["t_from"]), np.log(np.maximum(x, 1e-300)), g["ln_T_rel"])))
-                ax.loglog(xs, 1.6 * y0 * (xs / xs[0]) ** (-2 / 3), "--", color=c, lw=0.9)
+                ax.loglog(xs, 1.6 * y0 * (xs / xs[0]) ** (-BETA_STICKY), "--", color=c, lw=0.9)
         ax.plot([], [], "k--", lw=0.9, label="t^(−2/3) over the fit range (offset)")
         ax.set_xlabel("t ω0 (initial collision times)")
         ax.set_title(f"TC model, t_c = {t_c:g}: {100 * tab['regularized_fraction'].mean():.0f}% elastic", fontsize=8)
         ax.legend(fontsize=6)
     axes[0, 0].set_ylabel("T / T0")
-    fig.suptitle("Cooling in physical time (ring). Dotted: Haff, T0/(1 + γ ω0 t)², no free parameter; β: fitted over the last decade each run reached", fontsize=8)
+    decades = float(table["decades"].iloc[0])
+    fig.suptitle(f"Cooling in physical time. Dotted: Haff, T0/(1 + γ ω0 t)², no free parameter; β: fitted over the last {decades:g} decade(s) each run reached", fontsize=8)
     fig.tight_layout()
     save(fig, outputs)
 
 
-def velocity_shape(table, pooled, outputs):
-    """Kurtosis and bimodality over the cooling depth, for every alpha."""
+def velocity_shape(table, distributions, depth, outputs):
+    """Kurtosis and bimodality over the cooling depth, for every alpha, and the
+    distributions at one depth."""
     fig, (left, mid, right) = figure(1, 3, figsize=(11.0, 3.3))
     alphas = sorted(table["alpha"].unique())
     cols = colours(len(alphas))
@@ -97,31 +100,27 @@ def velocity_shape(table, pooled, outputs):
         s = table[table["alpha"] == a].sort_values("depth")
         left.plot(s["depth"], s["kurtosis"], "o-", color=c, ms=3, label=f"α = {a:g}")
         mid.plot(s["depth"], s["centre_over_peak"], "o-", color=c, ms=3, label=f"α = {a:g}")
-    left.axhline(1.8, color="k", ls=":", lw=0.8)
-    left.axhline(3.0, color="k", ls="--", lw=0.8)
+    left.axhline(KURTOSIS_UNIFORM, color="k", ls=":", lw=0.8)
+    left.axhline(KURTOSIS_GAUSSIAN, color="k", ls="--", lw=0.8)
     left.set_xlabel("cooling depth ln(T0/T)")
     left.set_ylabel("kurtosis <c⁴>/<c²>²")
-    left.set_title("dotted: uniform 1.8; dashed: Gaussian 3", fontsize=8)
+    left.set_title(f"dotted: uniform {KURTOSIS_UNIFORM:g}; dashed: Gaussian {KURTOSIS_GAUSSIAN:g}", fontsize=8)
     left.legend(fontsize=6.5)
     mid.axhline(1.0, color="k", lw=0.6)
     mid.set_xlabel("cooling depth ln(T0/T)")
     mid.set_ylabel("P(0) / max P  (< 1: two peaks)")
     mid.set_title("bimodality", fontsize=8)
-    # the scaled distributions at one depth, one line per alpha
-    target = 1.5
     for a, c in zip(alphas, cols):
-        runs = pooled[a]
         s = table[table["alpha"] == a]
-        tau = float(s.iloc[int(np.argmin(np.abs(s["depth"].values - target)))]["tau"])
-        h = sum(r["histogram"].sel(histogram_tau=tau).values.astype(float) for r in runs if tau in r["histogram_tau"].values)
-        width = np.diff(runs[0]["c_edge"].values)
-        right.step(runs[0]["c"].values, h / (h.sum() * width), where="mid", color=c, lw=1, label=f"α = {a:g} (τ = {tau:g})")
+        tau = float(s.iloc[int(np.argmin(np.abs(s["depth"].values - depth)))]["tau"])
+        d = distributions[(distributions["alpha"] == a) & (distributions["tau"] == tau)]
+        right.step(d["c"].values, d["density"].values, where="mid", color=c, lw=1, label=f"α = {a:g} (τ = {tau:.3g})")
     cc = np.linspace(-4, 4, 200)
     right.plot(cc, np.exp(-cc**2 / 2) / math.sqrt(2 * math.pi), "k--", lw=0.8)
     right.set_xlabel("c = v/√T")
     right.set_ylabel("P(c)")
-    right.set_title(f"at cooling depth ≈ {target:g}", fontsize=8)
+    right.set_title(f"at cooling depth ≈ {depth:g}", fontsize=8)
     right.legend(fontsize=6)
-    fig.suptitle("The homogeneous state's velocity distribution: the more elastic, the stronger the two peaks", fontsize=8)
+    fig.suptitle("The velocity distribution's shape at equal cooling depths, for several α", fontsize=8)
     fig.tight_layout()
     save(fig, outputs)

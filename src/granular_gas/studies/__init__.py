@@ -1,0 +1,115 @@
+"""The scenes of the study, one module each.
+
+Every study module has the same parts, each a plain function:
+
+``load(inputs, ...)``
+    I/O only: open the files a Snakemake rule names (``inputs``: name -> paths).
+``compute(data, **options) -> {name: DataFrame}``
+    Pure: the study's tables from loaded data (unit-tested on synthetic data).
+``summarise(tables) -> dict``
+    The numbers the README quotes (the study's JSON under ``summaries/``).
+``render(summary) -> str``
+    Its Markdown paragraph of the README's block of numbers.
+``plot(tables, outputs, style)``
+    Its figures, from its tables only.
+
+Engine steps (``stiff.run_group``, ``numerics.compute``) run simulations and
+carry the engine's digest as well.
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+import hashlib
+import importlib
+import pathlib
+
+# README order
+STUDIES = ("haff", "clusters", "velocity", "k_windows", "chaos", "late", "shape", "regularization", "stiff", "numerics", "cost")
+
+# the top-level functions of a study that belong to one step only; all else is shared by every step
+STEP_FUNCTIONS = {"summarise": "summarise", "render": "render", "plot": "plot"}
+# package sources that each step depends on besides its study module and what
+# that imports (the engine's own files are covered by the engine digest: a
+# changed engine reruns the simulations, and with them everything downstream)
+STEP_SOURCES = {
+    "compute": ("theory.py", "studies/tables.py"),
+    "summarise": ("theory.py",),
+    "render": ("theory.py", "report.py"),
+    "plot": ("plots/*.py", "theory.py"),
+}
+ENGINE_SOURCES = ("impl/", "driver.py", "params.py", "output.py", "__init__.py")
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def module(name):
+    if name not in STUDIES:
+        raise KeyError(f"no study {name!r}; the studies are {', '.join(STUDIES)}")
+    return importlib.import_module(f"{__name__}.{name}")
+
+
+def _imports(relative, text):
+    """Package files that the module at ``relative`` imports from the package (relative imports)."""
+    package = pathlib.PurePosixPath(relative).parent
+    found = []
+    for node in ast.walk(ast.parse(text)):
+        if not isinstance(node, ast.ImportFrom) or node.level == 0:
+            continue
+        base = package
+        for _ in range(node.level - 1):
+            base = base.parent
+        names = [node.module.replace(".", "/")] if node.module else [a.name for a in node.names]
+        for name in names:
+            path = (base / name).as_posix().lstrip("./") + ".py"
+            if (ROOT / path).is_file():
+                found.append(path)
+    return found
+
+
+def _closure(relative, text):
+    """Every package file reachable from a module's relative imports, engine files excluded."""
+    seen, todo = set(), _imports(relative, text)
+    while todo:
+        path = todo.pop()
+        if path in seen or path.startswith(ENGINE_SOURCES):
+            continue
+        seen.add(path)
+        todo += _imports(path, (ROOT / path).read_text())
+    return sorted(seen)
+
+
+def _study_source(name, step):
+    """The source of study ``name`` that ``step`` depends on: its own function
+    (for summarise/render/plot) and everything not owned by another step."""
+    path = ROOT / "studies" / f"{name}.py"
+    text = path.read_text()
+    others = {f for s, f in STEP_FUNCTIONS.items() if s != step}
+    parts = []
+    for node in ast.parse(text).body:
+        if isinstance(node, ast.FunctionDef) and node.name in others:
+            continue
+        if step != "compute" and isinstance(node, ast.FunctionDef) and node.name in ("load", "compute"):
+            continue
+        parts.append(ast.get_source_segment(text, node) or "")
+    return "\n".join(parts)
+
+
+@functools.lru_cache(maxsize=None)
+def digest(name, step):
+    """A hash of exactly the sources the output of ``step`` of study ``name`` depends on.
+
+    Snakemake reruns a job when its params change but cannot see the modules
+    its script imports; each rule carries this digest as a parameter, so that
+    editing a study's render reruns only the README block, editing its
+    compute reruns its tables, figures and summary (never a simulation).
+    """
+    source = _study_source(name, step)
+    files = {p.relative_to(ROOT).as_posix() for pattern in STEP_SOURCES[step] for p in ROOT.glob(pattern)}
+    if step == "compute":
+        files.update(_closure(f"studies/{name}.py", source))
+    h = hashlib.sha256(source.encode())
+    for path in sorted(files):
+        h.update(path.encode() + b"\0" + (ROOT / path).read_bytes() + b"\0")
+    return h.hexdigest()[:16]

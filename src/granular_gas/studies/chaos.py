@@ -1,0 +1,59 @@
+"""Molecular chaos on a ring: the measured cooling rate against the collision
+average and against the prediction from the measured velocity distribution.
+
+compute: per alpha, the ensemble series and its runs -> rates, predictions and
+the collapse onsets.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..analysis.physics import chaos_rates
+from ..output import open_run
+
+# "parted" from the prediction: the relative gap at which the summary says correlations have set in
+PARTING = 0.05
+
+
+def load(inputs, groups):
+    """``groups``: per alpha the run paths, in the order of ``inputs["series"]``."""
+    return {"points": [(open_run(s), [open_run(p) for p in paths]) for s, paths in zip(inputs["series"], groups)]}
+
+
+def compute(data):
+    rates, preds, onsets = [], [], []
+    for series, runs in data["points"]:
+        r, p = chaos_rates(series, runs)
+        rates.append(r)
+        preds.append(p)
+        alpha = float(series.attrs["alpha"])
+        onsets += [{"alpha": alpha, "collapse_tau": float(x)} for x in series["collapse_tau"].values if np.isfinite(x)]
+    return {"rates": pd.concat(rates, ignore_index=True), "prediction": pd.concat(preds, ignore_index=True),
+            "onsets": pd.DataFrame(onsets, columns=["alpha", "collapse_tau"])}
+
+
+def summarise(tables):
+    ch, pr = tables["rates"], tables["prediction"]
+    rows = []
+    for a in sorted(ch["alpha"].unique()):
+        c = ch[ch["alpha"] == a]
+        q = pr[pr["alpha"] == a]
+        gap = np.abs(c["measured"].values / np.interp(c["tau"], q["tau"], q["prediction"]) - 1)
+        parted = float(c["tau"].values[np.argmax(gap > PARTING)]) if np.any(gap > PARTING) else float("nan")
+        rows.append({"alpha": float(a), "tau_parted": parted, "initial_rate": float(c["collision_average"].iloc[0] / (1 - a * a))})
+    return {"parting": PARTING, "alphas": rows}
+
+
+def render(s):
+    parts = [f"α = {r['alpha']:g}: starts at {r['initial_rate']:.3f}, parts from the prediction by {100 * s['parting']:g}% at τ = {r['tau_parted']:.3g}"
+             for r in s["alphas"]]
+    return "Molecular chaos (cooling rate over 1 − α², ring): " + "; ".join(parts) + "."
+
+
+def plot(tables, outputs, style):
+    from ..plots.physics import chaos
+
+    onsets = {float(a): g["collapse_tau"].tolist() for a, g in tables["onsets"].groupby("alpha")}
+    chaos(tables["rates"], tables["prediction"], onsets, outputs["molecular_chaos"])

@@ -1,0 +1,75 @@
+"""Figure 6: a cluster snapshot (gaps and velocities), and the clusters of every seed.
+
+compute: the final snapshot of every run of the cluster ensemble -> a table of
+clusters (rule in :mod:`granular_gas.analysis.clusters`), the figure seed's
+snapshot, and one row per run describing it (regularisation, collapse, time).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..analysis.clusters import find_clusters
+from ..output import open_run
+from .runs import regularization_note, run_row
+
+
+def load(inputs):
+    return {"runs": [open_run(p) for p in inputs["runs"]]}
+
+
+def compute(data, gap_fraction, min_grains, seed):
+    tables, runs, snapshot = [], [], None
+    for r in data["runs"]:
+        snap = r.isel(snapshot_tau=-1)
+        n = int(r.attrs["n"])
+        t = find_clusters(snap["x"].values, snap["v"].values, snap["gap"].values, float(r.attrs["length"]) / n, gap_fraction, min_grains)
+        t.insert(0, "seed", int(r.attrs["seed"]))
+        t.insert(1, "tau", float(snap["snapshot_tau"]))
+        t["n"] = n
+        t["regularized_fraction"] = float(r.attrs["regularized_fraction"])
+        tables.append(t)
+        runs.append(run_row(r))
+        if int(r.attrs["seed"]) == int(seed):
+            gap = np.full(n, np.nan)
+            gap[: snap["gap"].size] = snap["gap"].values
+            snapshot = pd.DataFrame({"seed": int(seed), "tau": float(snap["snapshot_tau"]), "grain": np.arange(n), "x": snap["x"].values, "v": snap["v"].values, "gap_right": gap[:n]})
+    if snapshot is None:
+        raise ValueError(f"seed {seed} is not among the cluster ensemble's runs")
+    return {"clusters": pd.concat(tables, ignore_index=True), "snapshot": snapshot, "runs": pd.DataFrame(runs)}
+
+
+def summarise(tables):
+    cl, runs = tables["clusters"], tables["runs"]
+    seeds = int(len(runs))
+    past = np.exp(runs["snapshot_ln_t"] - runs["collapse_ln_t"])
+    return {
+        "seeds": seeds,
+        "clusters_per_seed": float(len(cl) / seeds) if seeds else 0.0,
+        "grains_in_clusters_fraction": float(cl["grains"].sum() / runs["n"].sum()) if seeds else 0.0,
+        "regularized_fraction": float(runs["regularized_fraction"].mean()) if seeds else 0.0,
+        "t_over_t_collapse": [float(x) for x in past[np.isfinite(past)]],
+    }
+
+
+def render(s):
+    text = (
+        f"Figure 6: {s['clusters_per_seed']:.1f} clusters per run holding {100 * s['grains_in_clusters_fraction']:.0f}% of the grains "
+        f"({s['seeds']} runs; TC model made {100 * s['regularized_fraction']:.1f}% of collisions elastic)"
+    )
+    if s["t_over_t_collapse"]:
+        r = s["t_over_t_collapse"]
+        text += f"; the snapshot's physical time is {min(r):.2f}–{max(r):.2f} times that of the collapse the TC model passed"
+    return text + "."
+
+
+def plot(tables, outputs, style):
+    from ..plots.figures import clusters
+
+    snap = tables["snapshot"]
+    seed = int(snap["seed"].iloc[0])
+    run = tables["runs"][tables["runs"]["seed"] == seed].iloc[0]
+    shown = tables["clusters"][tables["clusters"]["seed"] == seed]
+    note = regularization_note(run["regularization"], run["t_c"], run["delta"], run["regularized_fraction"])
+    clusters(snap, shown, run, outputs["fig6"], note, style=style)

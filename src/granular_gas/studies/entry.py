@@ -1,0 +1,158 @@
+"""The one entry point of the workflow's rules: ``run(snakemake)``.
+
+A rule names its step (``params.step``) and, for a study step, its study
+(``params.study``); everything else it passes is the step's own arguments.
+Outputs are written under a temporary name and renamed.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import shutil
+import time
+
+from . import STUDIES, module
+from .tables import read_csv, read_json, write_csv, write_json, write_text
+
+log = logging.getLogger("granular_gas")
+
+
+def _logging(path):
+    """Send this package's log lines to the rule's log file."""
+    logging.basicConfig(filename=path, level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s", force=True)
+
+
+def _files(value):
+    """A rule input as a list of paths (Snakemake gives a str or a list)."""
+    return [value] if isinstance(value, str) else list(value)
+
+
+def _named(namedlist):
+    return {key: namedlist[key] for key in namedlist.keys()}
+
+
+def figure_outputs(outputs):
+    """{"fig2_png": p, "fig2_pdf": q} -> {"fig2": [p, q]}."""
+    grouped = {}
+    for key, path in outputs.items():
+        grouped.setdefault(key.rsplit("_", 1)[0], []).append(path)
+    return grouped
+
+
+# -- steps ---------------------------------------------------------------------
+def warm_up(smk):
+    """Compile every kernel once (or load it from the cache) and leave a flag."""
+    import granular_gas as gg
+    from ..impl.jit import CACHE
+    from ..workflow import engine_digest
+
+    t = time.perf_counter()
+    gg.warm_up()
+    log.info("kernels ready in %.2f s (numba cache: %s)", time.perf_counter() - t, CACHE)
+    write_text(smk.output.flag, f"granular-gas {gg.__version__} engine {engine_digest()}\n")
+
+
+def simulate(smk):
+    """One run of :func:`granular_gas.simulate`, written to its netCDF file."""
+    import granular_gas as gg
+
+    params = dict(smk.params.run)
+    log.info("parameters: %s", json.dumps(params, sort_keys=True))
+    ds = gg.simulate(**params)
+    a = ds.attrs
+    log.info("status %s (%s); tau %.6g, collisions %d, %.3g collisions/s", a["status"], a["status_message"], a["final_tau"], a["collisions"], a["collisions_per_second"])
+    if a["collapse_detected"]:
+        log.info("collapse at tau %.6g (t %.6g): grains %d..%d", a["collapse_tau"], a["collapse_t"], a["collapse_first_grain"], a["collapse_last_grain"])
+    gg.write_netcdf(ds, smk.output.nc)
+
+
+def series(smk):
+    """Ensemble statistics over the seeds of one (n, alpha)."""
+    from ..analysis.ensemble import temperature_series
+    from ..output import write_netcdf
+
+    ds = temperature_series(_files(smk.input))
+    log.info("%d seeds, %d collapsed", ds.sizes["seed"], int(ds["collapsed"].sum()))
+    write_netcdf(ds, smk.output[0])
+
+
+def stiff_group(smk):
+    from . import stiff
+
+    write_csv(stiff.run_group(smk.params.cases), smk.output[0])
+
+
+def compute(smk):
+    mod = module(smk.params.study)
+    inputs = {key: _files(value) for key, value in _named(smk.input).items()}
+    data = mod.load(inputs, **smk.params.get("load", {}))
+    tables = mod.compute(data, **smk.params.get("options", {}))
+    for name, path in _named(smk.output).items():
+        write_csv(tables[name], path)
+
+
+def plot(smk):
+    mod = module(smk.params.study)
+    tables = {key: read_csv(path) for key, path in _named(smk.input).items()}
+    mod.plot(tables, figure_outputs(_named(smk.output)), smk.params.get("style", {}))
+
+
+def summarise(smk):
+    mod = module(smk.params.study)
+    tables = {key: read_csv(path) for key, path in _named(smk.input).items()}
+    write_json(mod.summarise(tables), smk.output[0])
+
+
+def merge(smk):
+    """summary.json: every study's summary under its name."""
+    write_json({name: read_json(path) for name, path in _summaries(smk.input)}, smk.output[0])
+
+
+def render(smk):
+    """The README's block of numbers: the studies' renders in README order."""
+    from ..report import readme_block
+
+    write_text(smk.output[0], readme_block({name: read_json(path) for name, path in _summaries(smk.input)}) + "\n")
+
+
+def timings(smk):
+    """CPU seconds of the simulations (machine-dependent: kept out of the published block)."""
+    import pandas as pd
+
+    cpu = [float(pd.read_csv(p, sep="\t")["cpu_time"].iloc[0]) for p in _files(smk.input)]
+    write_json({"simulate_cpu_seconds": sum(cpu), "simulate_jobs": len(cpu)}, smk.output[0])
+
+
+def publish(smk):
+    """Copy the PNGs into the committed gallery and splice the block into the README."""
+    import os
+
+    from ..report import splice
+
+    for src, dst in zip(_files(smk.input.figures), _files(smk.output.gallery)):
+        os.makedirs(os.path.dirname(dst), exist_ok=True)
+        tmp = dst + ".tmp"
+        shutil.copyfile(src, tmp)
+        os.replace(tmp, dst)
+    with open(smk.input.block) as fh:
+        block = fh.read().rstrip("\n")
+    with open(smk.params.readme) as fh:
+        text = fh.read()
+    write_text(smk.params.readme, splice(text, block))
+    write_text(smk.output.flag, "published\n")
+
+
+def _summaries(inputs):
+    """(study, path) of the summary inputs, in README order."""
+    paths = {p.rsplit("/", 1)[-1].removesuffix(".json"): p for p in _files(inputs)}
+    return [(name, paths[name]) for name in STUDIES if name in paths]
+
+
+STEPS = {f.__name__: f for f in (warm_up, simulate, series, stiff_group, compute, plot, summarise, merge, render, timings, publish)}
+
+
+def run(smk):
+    """Run the step a rule names (``params.step``), logging to the rule's log."""
+    _logging(smk.log[0])
+    STEPS[smk.params.step](smk)

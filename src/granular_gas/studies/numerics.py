@@ -1,0 +1,64 @@
+"""The engine's own error against run time: the energy ledger as T falls by
+hundreds of orders of magnitude, and at alpha = 1 the positions against the
+exact (ghost-particle) solution.  compute runs the engine (an engine step).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import pandas as pd
+
+from ..analysis.cases import describe_run, elastic_error
+from ..driver import simulate
+
+log = logging.getLogger("granular_gas")
+
+
+def _case(ds):
+    a = ds.attrs
+    return {"n": int(a["n"]), "alpha": float(a["alpha"]), "boundary": a["boundary"]}
+
+
+def load(inputs):
+    return {}  # an engine step: it runs its own cases
+
+
+def compute(data, ledger, elastic):
+    rows = []
+    for tau_end in ledger["tau_end"]:
+        ds = simulate(**ledger["base"], tau_end=float(tau_end))
+        rows.append({"kind": "ledger", **_case(ds), "tau_end": float(tau_end), "t_end": "none", "position_error": "none",
+                     "speeds_exact": "n/a", "energy_sum_drift_max": float(ds.attrs["energy_sum_drift_max"]), **describe_run(ds)})
+    for t_end in elastic["t_end"]:
+        ds, err, speeds = elastic_error({**elastic["base"], "t_end": float(t_end)})
+        rows.append({"kind": "elastic", **_case(ds), "tau_end": "none", "t_end": float(t_end), "position_error": err,
+                     "speeds_exact": bool(speeds), "energy_sum_drift_max": float(ds.attrs["energy_sum_drift_max"]), **describe_run(ds)})
+    for r in rows:
+        log.info("%s: events %d, ledger %.2e, position error %s, %.2f s", r["kind"], r["events"], r["energy_ledger_error"], r["position_error"], r["wall_time_s"])
+    return {"error": pd.DataFrame(rows)}
+
+
+def summarise(tables):
+    nm = tables["error"]
+    led = nm[nm["kind"] == "ledger"]
+    el = nm[nm["kind"] == "elastic"]
+    return {
+        "ledger_events_max": int(led["events"].max()),
+        "ledger_error_max": float(led["energy_ledger_error"].max()),
+        "epoch_error_max": float(led["energy_ledger_epoch_error_max"].max()),
+        "elastic_events_max": int(el["events"].max()),
+        "elastic_position_error_max": float(pd.to_numeric(el["position_error"]).max()),
+    }
+
+
+def render(m):
+    return (f"Engine error: energy ledger ≤ {m['ledger_error_max']:.1e} of T0 (worst epoch {m['epoch_error_max']:.1e}) over "
+            f"{m['ledger_events_max']:.2g} events; at α = 1, positions within {m['elastic_position_error_max']:.1e} mean gaps "
+            f"of the exact solution after {m['elastic_events_max']:.2g} events.")
+
+
+def plot(tables, outputs, style):
+    from ..plots.accuracy import numerics
+
+    numerics(tables["error"], outputs["numerics_error"])

@@ -1,0 +1,60 @@
+"""The shape of the homogeneous state's velocity distribution at equal cooling
+depths for several alpha: kurtosis and bimodality.
+
+compute: the histograms of every run -> per (alpha, tau) the shape numbers,
+and the pooled distributions the figure draws.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..analysis.physics import distribution_shape
+from ..output import open_run
+
+# the cooling depth ln(T0/T) at which the summary and the figure compare alphas
+DEPTH = 1.5
+
+
+def load(inputs, groups):
+    return {"points": [[open_run(p) for p in paths] for paths in groups]}
+
+
+def compute(data):
+    tables, dists = [], []
+    for runs in data["points"]:
+        t = distribution_shape(runs)
+        tables.append(t)
+        alpha = float(runs[0].attrs["alpha"])
+        edges = runs[0]["c_edge"].values
+        for tau in t["tau"].values:
+            h = sum(r["histogram"].sel(histogram_tau=tau).values.astype(float) for r in runs if tau in r["histogram_tau"].values)
+            dists.append(pd.DataFrame({"alpha": alpha, "tau": float(tau), "c": runs[0]["c"].values,
+                                       "density": h / (h.sum() * np.diff(edges))}))
+    return {"shape": pd.concat(tables, ignore_index=True), "distributions": pd.concat(dists, ignore_index=True)}
+
+
+def nearest_depth(shape, alpha, depth=DEPTH):
+    s = shape[shape["alpha"] == alpha]
+    return s.iloc[int(np.argmin(np.abs(s["depth"].values - depth)))]
+
+
+def summarise(tables):
+    sh = tables["shape"]
+    rows = []
+    for a in sorted(sh["alpha"].unique()):
+        r = nearest_depth(sh, a)
+        rows.append({"alpha": float(a), "depth": float(r["depth"]), "centre_over_peak": float(r["centre_over_peak"]), "kurtosis": float(r["kurtosis"])})
+    return {"depth": DEPTH, "alphas": rows}
+
+
+def render(s):
+    parts = [f"α = {r['alpha']:g}: P(0)/max P = {r['centre_over_peak']:.2f}, kurtosis {r['kurtosis']:.2f}" for r in s["alphas"]]
+    return f"Bimodality at a cooling depth of about {s['depth']:g}: " + "; ".join(parts) + " (below 1: two peaks)."
+
+
+def plot(tables, outputs, style):
+    from ..plots.physics import velocity_shape
+
+    velocity_shape(tables["shape"], tables["distributions"], DEPTH, outputs["velocity_shape"])

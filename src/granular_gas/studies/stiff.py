@@ -1,0 +1,69 @@
+"""Stiff and extreme cases: every variation x boundary x regularisation must
+end by its budget with a readable status (no NaN, no freeze).
+
+run_group (an engine step, one job per boundary and regularisation) runs its
+cases; compute joins the groups.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import pandas as pd
+
+from ..analysis.cases import run_case
+from .tables import read_csv
+
+log = logging.getLogger("granular_gas")
+
+
+def run_group(cases):
+    """One row per (name, variation, boundary, regularization, simulate kwargs) case."""
+    rows = []
+    for name, variation, boundary, reg, kw in cases:
+        row = {"case": name, "variation": variation, "boundary": boundary, "regularization": reg, **run_case(kw)}
+        log.info("%s: %s (%s)", name, row["status"], row["status_message"])
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def load(inputs):
+    return {"groups": [read_csv(p) for p in inputs["groups"]]}
+
+
+def compute(data):
+    return {"cases": pd.concat(data["groups"], ignore_index=True)}
+
+
+def non_finite_cells(table):
+    """Cells holding NaN or inf, as a number or as text (a row should say why a value is missing)."""
+    def bad(x):
+        if isinstance(x, str):
+            return x.strip().lower() in ("nan", "inf", "-inf", "+inf")
+        return isinstance(x, (float, int)) and not math.isfinite(x)
+
+    return int(table.map(bad).to_numpy().sum())
+
+
+def summarise(tables):
+    st = tables["cases"]
+    led = pd.to_numeric(st["energy_ledger_error"], errors="coerce")
+    return {
+        "cases": int(len(st)),
+        "statuses": {k: int(v) for k, v in st["status"].value_counts().items()},
+        "ledger_error_max": float(led.max()),
+        "nan_or_inf_cells": non_finite_cells(st),
+    }
+
+
+def render(s):
+    statuses = ", ".join(f"{v} {k}" for k, v in s["statuses"].items())
+    return (f"Stiff and extreme cases: {s['cases']} runs, all ended with a status ({statuses}); "
+            f"largest energy-ledger error {s['ledger_error_max']:.1e}; {s['nan_or_inf_cells']} NaN or inf cells in the table.")
+
+
+def plot(tables, outputs, style):
+    from ..plots.accuracy import stiff_matrix
+
+    stiff_matrix(tables["cases"], outputs["stiff_cases"])

@@ -1,0 +1,56 @@
+"""Synthetic runs with known answers, shaped like the engine's run Datasets,
+for the studies' unit tests (no simulation)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+
+def run(seed, n=1000, alpha=0.9, tau=None, ln_T=None, t=None, init="uniform", boundary="walls", regularization="none",
+        t_c=None, collapse_tau=None, collapse_t=None, regularized_fraction=0.0, **data):
+    """A run Dataset with the attributes the studies read; ``data``: extra variables (name -> (dims, values[, coords]))."""
+    coords, data_vars = {}, {}
+    if tau is not None:
+        tau = np.asarray(tau, float)
+        coords["tau"] = ("tau", tau)
+        data_vars["ln_T"] = ("tau", np.asarray(ln_T, float))
+        t = np.asarray(t if t is not None else tau, float)
+        data_vars["t"] = ("tau", t)
+        with np.errstate(divide="ignore"):
+            data_vars["ln_t"] = ("tau", np.log(t))
+    for name, spec in data.items():
+        if name.endswith("_coord"):
+            coords[name[: -len("_coord")]] = spec
+        else:
+            data_vars[name] = spec
+    ds = xr.Dataset(data_vars, coords=coords)
+    collapsed = collapse_tau is not None
+    ds.attrs.update({
+        "n": n, "length": float(n), "alpha": alpha, "wall_alpha": alpha, "boundary": boundary, "init": init, "v_max": 1.0,
+        "regularization": regularization, "t_c": t_c if t_c is not None else "none", "delta": "none",
+        "tau_end": float(tau[-1]) if tau is not None else 0.0, "seed": seed,
+        "parameters_json": json.dumps({"n": n, "alpha": alpha, "seed": seed}),
+        "status": "collapsed" if collapsed else "tau_end", "final_tau": float(tau[-1]) if tau is not None else 0.0,
+        "final_ln_T": float(ln_T[-1]) if ln_T is not None else 0.0, "final_t": float(t[-1]) if tau is not None else 0.0,
+        "final_ln_t": float(np.log(t[-1])) if tau is not None else 0.0,
+        "regularized_fraction": regularized_fraction, "wall_time_s": 0.01, "collapse_detected": int(collapsed),
+    })
+    if collapsed:
+        ds.attrs.update({"collapse_tau": collapse_tau, "collapse_t": collapse_t, "collapse_ln_t": float(np.log(collapse_t))})
+    return ds
+
+
+def haff_runs(n, alpha, seeds, k=0.9, noise=0.0, tau_end=None, points=81, rng=None):
+    """Runs whose ln T falls exactly as Haff's law with 2 gamma = k (1 - alpha^2), plus white noise."""
+    rng = rng or np.random.default_rng(0)
+    two_gamma = k * (1 - alpha * alpha)
+    tau = np.linspace(0.0, tau_end if tau_end is not None else 3.0 / two_gamma, points)
+    out = []
+    for s in seeds:
+        y = -two_gamma * tau + noise * rng.standard_normal(tau.size)
+        y[0] = 0.0
+        out.append(run(s, n=n, alpha=alpha, tau=tau, ln_T=y, t=np.maximum(tau, 1e-300)))
+    return out

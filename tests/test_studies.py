@@ -1,0 +1,198 @@
+"""Each study's compute, summarise and render on synthetic inputs with known
+answers (no simulation), and the digests that decide what the workflow reruns."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import granular_gas.studies as gs
+from granular_gas.analysis.ensemble import temperature_series
+from granular_gas.studies import chaos, clusters, cost, haff, k_windows, late, shape, stiff, velocity
+from granular_gas.theory import K_UNIFORM, KURTOSIS_UNIFORM
+from granular_gas.workflow import parse_run_path, run_path
+
+from synthetic import haff_runs, run
+
+
+def haff_series(ns, alphas, k=K_UNIFORM, seeds=3, noise=0.0):
+    return [temperature_series(haff_runs(n, a, range(seeds), k=k, noise=noise)) for n in ns for a in alphas]
+
+
+def test_haff_recovers_an_exact_cooling_rate_and_k():
+    # noise 1e-4 in ln T over ~30 points per window: slopes exact to ~1e-4 relative
+    series = haff_series([100, 1000], [0.6, 0.8, 0.9], noise=1e-4)
+    tables = haff.compute({"series": series}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=1000)
+    fits = tables["fits"]
+    assert len(fits) == 6 and (fits["status"] == "ok").all()
+    np.testing.assert_allclose(fits["two_gamma"], K_UNIFORM * fits["one_minus_alpha2"], rtol=2e-3)
+    np.testing.assert_allclose(tables["k"]["k"], K_UNIFORM, rtol=1e-3)
+    assert (tables["k"]["k_se"] < 1e-3).all()
+    # the window is the first e-fold of cooling
+    np.testing.assert_allclose(fits["window_tau_end"] * fits["two_gamma"], 1.0, atol=0.05)
+    curves = tables["curves"]
+    assert set(curves["n"]) == {1000} and set(curves["alpha"]) == {0.6, 0.8, 0.9}
+    np.testing.assert_allclose(curves["T_rel_mean"], np.exp(curves["ln_T_rel_mean"]), rtol=1e-3)
+    assert tables["onsets"].empty
+    s = haff.summarise(tables)
+    assert s["k_point_range"] == pytest.approx([K_UNIFORM, K_UNIFORM], rel=2e-3) and s["alpha_range"] == [0.6, 0.9]
+    text = haff.render(s)
+    assert "| 1,000 | 0.900" in text and "from α = 0.6 to 0.9" in text
+
+
+def test_haff_lists_collapse_onsets_of_the_figure_n():
+    runs = haff_runs(1000, 0.9, range(2))
+    runs[1].attrs.update(collapse_detected=1, collapse_tau=3.5)
+    tables = haff.compute({"series": [temperature_series(runs)]}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=1000)
+    assert tables["onsets"].to_dict("records") == [{"n": 1000, "alpha": 0.9, "seed": 1, "collapse_tau": 3.5}]
+    # and the window ends before 0.9 times the earliest onset
+    assert tables["fits"]["window_tau_end"].iloc[0] < 0.9 * 3.5
+
+
+def cluster_run(seed, collapse=True):
+    """A snapshot with two clusters: grains 100-119 (gaps 1e-6) and 500-549 (gaps 0.01)."""
+    n = 1000
+    gap = np.ones(n - 1)
+    gap[100:119] = 1e-6
+    gap[500:549] = 0.01
+    x = np.concatenate([[0.0], np.cumsum(gap)])
+    v = np.where((np.arange(n) >= 500) & (np.arange(n) <= 549), 0.5, 1.0)
+    tau = np.linspace(0, 100, 11)
+    r = run(seed, n=n, tau=tau, ln_T=-0.01 * tau, t=np.linspace(0, 50, 11), regularization="tc", t_c=1e-8,
+            collapse_tau=20.0 if collapse else None, collapse_t=10.0 if collapse else None, regularized_fraction=0.2,
+            x=(("snapshot_tau", "grain"), x[None]), v=(("snapshot_tau", "grain"), v[None]), gap=(("snapshot_tau", "pair"), gap[None]),
+            snapshot_tau_coord=("snapshot_tau", [100.0]))
+    return r
+
+
+def test_clusters_finds_the_planted_clusters_and_the_time_past_collapse():
+    tables = clusters.compute({"runs": [cluster_run(0), cluster_run(1)]}, gap_fraction=0.1, min_grains=10, seed=1)
+    cl = tables["clusters"]
+    assert cl[cl["seed"] == 0][["first_grain", "last_grain", "grains"]].values.tolist() == [[100, 119, 20], [500, 549, 50]]
+    snap = tables["snapshot"]
+    assert (snap["seed"] == 1).all() and len(snap) == 1000 and np.isnan(snap["gap_right"].iloc[-1])
+    s = clusters.summarise(tables)
+    assert s["clusters_per_seed"] == 2 and s["grains_in_clusters_fraction"] == pytest.approx(0.07)
+    assert s["t_over_t_collapse"] == pytest.approx([5.0, 5.0])  # t = 50 at the snapshot, 10 at the collapse
+    assert "2.0 clusters per run holding 7%" in clusters.render(s)
+
+
+def test_velocity_pools_densities_that_integrate_to_one_and_reads_a_uniform_kurtosis():
+    edges = np.linspace(-2, 2, 41)
+    c = 0.5 * (edges[1:] + edges[:-1])
+    uniform = np.where(np.abs(c) < math.sqrt(3), 25, 0)  # uniform on [-sqrt 3, sqrt 3]: unit variance
+    runs = [run(s, n=int(uniform.sum()), histogram=(("histogram_tau", "c"), np.stack([uniform, uniform])),
+                histogram_tau_coord=("histogram_tau", [0.0, 5.0]), c_coord=("c", c), c_edge_coord=("c_edge", edges),
+                tau=[0.0, 5.0], ln_T=[0.0, -1.0], t=[1e-300, 1.0]) for s in range(3)]
+    tables = velocity.compute({"runs": runs})
+    d = tables["distributions"]
+    for _, g in d.groupby("tau"):
+        assert float(np.sum(g["density"] * (g["c_hi"] - g["c_lo"]))) == pytest.approx(1.0)
+        assert (g["seeds"] == 3).all()
+    s = velocity.summarise(tables)
+    assert s["tau"] == [0.0, 5.0]
+    assert s["kurtosis"][0] == pytest.approx(KURTOSIS_UNIFORM, abs=0.02)  # binned: 1.8 up to the bin width
+
+
+def test_k_windows_gives_the_exact_k_in_every_window():
+    series = haff_series([1000], [0.7, 0.9], k=0.95, noise=1e-5)
+    tables = k_windows.compute({"ensembles": {"gauss": series}}, {"early": [0, 0.25], "late": [1, 2]}, 0.9, 5)
+    np.testing.assert_allclose(tables["k"]["k"], 0.95, rtol=2e-4)
+    s = k_windows.summarise(tables)
+    assert "| uniform, walls | 0.950 (0.950–0.950) | 0.950 (0.950–0.950) |" in k_windows.render(s)
+
+
+def test_chaos_rate_equals_the_prediction_when_both_are_exact():
+    alpha, rate = 0.9, 0.9
+    tau = np.linspace(0, 10, 41)
+    c = 1 - alpha * alpha
+    runs = [run(s, n=1000, alpha=alpha, boundary="periodic", tau=tau, ln_T=-rate * c * tau, t=np.maximum(tau, 1e-300),
+                R=("tau", np.full(tau.size, rate)), chaos_rate=("moments_tau", np.full(3, rate)), c4=("moments_tau", np.full(3, 1.8)),
+                moments_tau_coord=("moments_tau", [0.0, 5.0, 10.0])) for s in range(2)]
+    tables = chaos.compute({"points": [(temperature_series(runs), runs)]})
+    np.testing.assert_allclose(tables["rates"]["measured"] / c, rate, rtol=1e-9)
+    s = chaos.summarise(tables)
+    assert math.isnan(s["alphas"][0]["tau_parted"]) and s["alphas"][0]["initial_rate"] == pytest.approx(rate)
+
+
+def test_late_recovers_a_power_law_exponent():
+    beta = 0.6
+    t = np.geomspace(1e-2, 1e4, 200)
+    tau = np.linspace(0, 100, 200)
+    runs = [run(s, n=1000, alpha=0.7, tau=tau, ln_T=-beta * np.log(t), t=t) for s in range(3)]
+    series = temperature_series(runs)
+    tables = late.compute({"variants": [(1e-6, [(series, runs)])]}, decades=2.0)
+    row = tables["exponents"].iloc[0]
+    assert row["beta"] == pytest.approx(beta, rel=1e-9)
+    assert row["t_to"] / row["t_from"] == pytest.approx(100.0)
+    assert "0.600" in late.render(late.summarise(tables))
+
+
+def test_shape_of_a_uniform_distribution_has_no_peak_at_zero():
+    edges = np.linspace(-4, 4, 81)
+    c = 0.5 * (edges[1:] + edges[:-1])
+    h = np.where(np.abs(c) < math.sqrt(3), 10, 0)
+    runs = [run(s, n=1000, histogram=(("histogram_tau", "c"), np.stack([h, h])), histogram_ln_T=("histogram_tau", [0.0, -1.5]),
+                histogram_tau_coord=("histogram_tau", [0.0, 5.0]), c_coord=("c", c), c_edge_coord=("c_edge", edges)) for s in range(2)]
+    tables = shape.compute({"points": [runs]})
+    s = shape.summarise(tables)
+    r = s["alphas"][0]
+    assert r["depth"] == pytest.approx(1.5) and r["centre_over_peak"] == pytest.approx(1.0)
+    assert r["kurtosis"] == pytest.approx(KURTOSIS_UNIFORM, abs=0.03)
+
+
+def test_stiff_counts_statuses_and_non_finite_cells():
+    a = pd.DataFrame({"case": ["a", "b"], "status": ["tau_end", "collapsed"], "energy_ledger_error": [1e-15, "none"]})
+    b = pd.DataFrame({"case": ["c", "d"], "status": ["tau_end", "inf"], "energy_ledger_error": [float("nan"), float("-inf")]})
+    s = stiff.summarise(stiff.compute({"groups": [a, b]}))
+    assert s["cases"] == 4 and s["statuses"] == {"tau_end": 2, "collapsed": 1, "inf": 1}
+    assert s["ledger_error_max"] == 1e-15 and s["nan_or_inf_cells"] == 3
+
+
+def test_cost_ladder_error_shrinks_as_one_over_root_seeds():
+    rng = np.random.default_rng(3)
+    series = [temperature_series(haff_runs(n, 0.9, range(8), noise=0.05, rng=rng)) for n in (100, 1000)]
+    cpu = {(n, 0.9, s): 1.0 for n in (100, 1000) for s in range(8)}
+    kser = haff_series([100], [0.8, 0.9], seeds=4, noise=0.05)  # noise: k_fit weights by 1/se^2
+    kcpu = {(100, a, s): 1.0 for a in (0.8, 0.9) for s in range(4)}
+    tables = cost.compute({"gamma": {"uniform": (series, cpu)}, "k": (kser, kcpu)}, ladder=[2, 8], targets=[1.0, 1e-9])
+    g = tables["gamma"]
+    for n in (100, 1000):
+        e = g[g["n"] == n].sort_values("seeds")["expected_relative_se"].values
+        assert e[0] / e[1] == pytest.approx(2.0)
+        assert set(g[g["n"] == n]["cpu_s"]) == {2.0, 8.0}
+    so = tables["soonest"]
+    assert so["reached"].tolist() == [True, False, True, False]
+
+
+def test_run_paths_parse_back():
+    path = run_path("results", "haff", 1000, 0.95, 3)
+    assert path == "results/runs/haff/n~1000/alpha~0.95/seed~3.nc"
+    assert parse_run_path(path) == ("haff", 1000, 0.95, 3)
+    assert parse_run_path(path.replace("runs", "benchmarks/simulate").replace(".nc", ".tsv")) == ("haff", 1000, 0.95, 3)
+
+
+def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):
+    import shutil
+
+    root = tmp_path / "granular_gas"
+    shutil.copytree(gs.ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(gs, "ROOT", root)
+
+    def digests():
+        gs.digest.cache_clear()
+        return {(s, step): gs.digest(s, step) for s in ("clusters", "velocity", "haff") for step in ("compute", "summarise", "render", "plot")}
+
+    before = digests()
+    path = root / "studies" / "clusters.py"
+    path.write_text(path.read_text().replace('f"Figure 6: ', 'f"Figure six: '))
+    changed = {k for k, v in digests().items() if v != before[k]}
+    assert changed == {("clusters", "render")}
+    (root / "analysis" / "clusters.py").write_text((root / "analysis" / "clusters.py").read_text() + "\n# a change\n")
+    changed = {k for k, v in digests().items() if v != before[k]}
+    assert changed == {("clusters", "render"), ("clusters", "compute")}
+    (root / "studies" / "runs.py").write_text((root / "studies" / "runs.py").read_text() + "\n# a change\n")
+    changed = {k for k, v in digests().items() if v != before[k]}
+    assert ("velocity", "compute") in changed and ("haff", "compute") not in changed
+    gs.digest.cache_clear()

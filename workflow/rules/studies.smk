@@ -1,0 +1,230 @@
+# Each study's compute: inputs -> its tables (CSV).  Pure analysis, except
+# numerics, which runs its own engine cases.  Tables and figures of a study
+# are named in common.smk (TABLES, FIGURES).
+
+
+rule haff:
+    input:
+        series=ensemble_series(config["haff_fit"]["ensemble"]),
+    output:
+        **table_outputs("haff"),
+    log:
+        f"{OUT}/logs/haff.log",
+    params:
+        step="compute",
+        study="haff",
+        options=dict(
+            depth=config["haff_fit"]["depth"],
+            collapse_margin=config["haff_fit"]["collapse_margin"],
+            min_points=config["haff_fit"]["min_points"],
+            figure_n=config["figures"]["temperature"]["n"],
+        ),
+        code=gs.digest("haff", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule clusters:
+    input:
+        runs=ensemble_runs(config["figures"]["clusters"]["ensemble"]),
+    output:
+        **table_outputs("clusters"),
+    log:
+        f"{OUT}/logs/clusters.log",
+    params:
+        step="compute",
+        study="clusters",
+        options=dict(
+            gap_fraction=config["figures"]["clusters"]["gap_fraction"],
+            min_grains=config["figures"]["clusters"]["min_grains"],
+            seed=config["figures"]["clusters"]["seed"],
+        ),
+        code=gs.digest("clusters", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule velocity:
+    input:
+        runs=ensemble_runs(config["figures"]["velocity"]["ensemble"]),
+    output:
+        **table_outputs("velocity"),
+    log:
+        f"{OUT}/logs/velocity.log",
+    params:
+        step="compute",
+        study="velocity",
+        code=gs.digest("velocity", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule k_windows:
+    input:
+        **{name: ensemble_series(name) for name in BEYOND["k_windows"]["ensembles"]},
+    output:
+        **table_outputs("k_windows"),
+    log:
+        f"{OUT}/logs/k_windows.log",
+    params:
+        step="compute",
+        study="k_windows",
+        options=dict(
+            windows=BEYOND["k_windows"]["windows"],
+            collapse_margin=config["haff_fit"]["collapse_margin"],
+            min_points=config["haff_fit"]["min_points"],
+        ),
+        code=gs.digest("k_windows", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule chaos:
+    input:
+        series=series_groups(BEYOND["chaos"])[0],
+        runs=ensemble_runs(BEYOND["chaos"]),
+    output:
+        **table_outputs("chaos"),
+    log:
+        f"{OUT}/logs/chaos.log",
+    params:
+        step="compute",
+        study="chaos",
+        load=dict(groups=series_groups(BEYOND["chaos"])[1]),
+        code=gs.digest("chaos", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule late:
+    input:
+        series=[p for _, name in PHYSICAL_VARIANTS for p in series_groups(name)[0]],
+        runs=[p for _, name in PHYSICAL_VARIANTS for p in ensemble_runs(name)],
+    output:
+        **table_outputs("late"),
+    log:
+        f"{OUT}/logs/late.log",
+    params:
+        step="compute",
+        study="late",
+        load=dict(variants=[(t_c, series_groups(name)) for t_c, name in PHYSICAL_VARIANTS]),
+        options=dict(decades=BEYOND.get("late_decades", 1.0)),
+        code=gs.digest("late", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule shape:
+    input:
+        runs=ensemble_runs(BEYOND["shape"]),
+    output:
+        **table_outputs("shape"),
+    log:
+        f"{OUT}/logs/shape.log",
+    params:
+        step="compute",
+        study="shape",
+        load=dict(groups=series_groups(BEYOND["shape"])[1]),
+        code=gs.digest("shape", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule regularization:
+    input:
+        **regularization_inputs(),
+    output:
+        **table_outputs("regularization"),
+    log:
+        f"{OUT}/logs/regularization.log",
+    params:
+        step="compute",
+        study="regularization",
+        options=dict(scenes=config["regularization_study"]["scenes"]),
+        code=gs.digest("regularization", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule stiff:
+    input:
+        groups=expand(f"{OUT}/tables/stiff/{{group}}.csv", group=sorted(STIFF)),
+    output:
+        **table_outputs("stiff"),
+    log:
+        f"{OUT}/logs/stiff.log",
+    params:
+        step="compute",
+        study="stiff",
+        code=gs.digest("stiff", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule numerics:
+    # an engine step: it runs its own cases
+    input:
+        warm=ancient(rules.warm_up.output.flag),
+    output:
+        **table_outputs("numerics"),
+    log:
+        f"{OUT}/logs/numerics.log",
+    params:
+        step="compute",
+        study="numerics",
+        options=dict(ledger=config["numerics"]["ledger"], elastic=config["numerics"]["elastic"]),
+        engine=ENGINE,
+        code=gs.digest("numerics", "compute"),
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
+rule cost:
+    input:
+        **{f"series_{start}": ensemble_series(name) for start, name in config["error_vs_cpu"]["ensembles"].items()},
+        **{f"bench_{start}": benchmarks([name]) for start, name in config["error_vs_cpu"]["ensembles"].items()},
+        series_k=ensemble_series(config["error_vs_cpu"]["k_ensemble"]),
+        bench_k=benchmarks([config["error_vs_cpu"]["k_ensemble"]]),
+    output:
+        **table_outputs("cost"),
+    log:
+        f"{OUT}/logs/cost.log",
+    params:
+        step="compute",
+        study="cost",
+        options=dict(ladder=config["error_vs_cpu"]["seeds"], targets=config["error_vs_cpu"]["targets"]),
+        code=gs.digest("cost", "compute"),
+    localrule: True
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
