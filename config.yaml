@@ -144,6 +144,7 @@ ensembles:
     t_c: 1.0e-8
     record:
       histogram: {haff: [0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0]}
+      moments: {haff: [0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0]}   # kurtosis from the grains
       histogram_bins: 80
       histogram_range: 4.0
   velocity:
@@ -161,6 +162,7 @@ ensembles:
     record:
       temperature: {points: 201}
       histogram: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]
+      moments: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]   # kurtosis from the grains
       histogram_bins: 80
       histogram_range: 4.0
 
@@ -176,6 +178,17 @@ figures:
   style: {cmap: viridis}
 
 # -- how far to trust each number, and what it costs ---------------------------
+calibration:
+  # the whole Haff estimator on independent replicate ensembles (seeds shared
+  # by no point or replicate): is each reported se the scatter it claims?
+  replicates: 100
+  seeds: 4                         # per (n, alpha) point of one replicate
+  n: [300, 1000, 3000]
+  alpha: [0.7, 0.9, 0.95]
+  haff_times: 3
+  points: 121
+  init: uniform
+
 stiff:
   # one case per variation x boundary x regularisation, each a single run that
   # must end by its budget with a readable status (tables/stiff_cases.csv)
@@ -222,7 +235,6 @@ regularization_study:
 
 error_vs_cpu:
   ensembles: {uniform: ladder, gaussian: ladder_gauss}   # 2 gamma at one alpha
-  k_ensemble: haff                                        # k from every alpha
   seeds: [2, 4, 8]
   targets: [0.01, 0.003, 0.001]
 

@@ -59,3 +59,11 @@ def test_quick_preset_through_slurm_equals_the_local_run(cluster, quick_workflow
         assert_decoded_equal(gg.open_run(a), gg.open_run(b), ignore_attrs=ignore)
     for table in ("haff_fits.csv", "k_vs_n.csv", "clusters.csv"):
         assert (quick_workflow / "out" / "tables" / table).read_text() == (wd / "out" / "tables" / table).read_text()
+    # what publishing would write (the README block and the gallery's PNGs) is
+    # the same bytes from two clean runs on different executors: no timing,
+    # date or path leaks into it, so a fresh full run leaves the repository clean
+    assert (quick_workflow / "out" / "readme_block.md").read_bytes() == (wd / "out" / "readme_block.md").read_bytes()
+    pngs = sorted(p.name for p in (quick_workflow / "out" / "figures").glob("*.png"))
+    assert pngs
+    for name in pngs:
+        assert (quick_workflow / "out" / "figures" / name).read_bytes() == (wd / "out" / "figures" / name).read_bytes(), name

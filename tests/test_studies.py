@@ -27,8 +27,14 @@ def test_haff_recovers_an_exact_cooling_rate_and_k():
     fits = tables["fits"]
     assert len(fits) == 6 and (fits["status"] == "ok").all()
     np.testing.assert_allclose(fits["two_gamma"], K_UNIFORM * fits["one_minus_alpha2"], rtol=2e-3)
-    np.testing.assert_allclose(tables["k"]["k"], K_UNIFORM, rtol=1e-3)
-    assert (tables["k"]["k_se"] < 1e-3).all()
+    np.testing.assert_allclose(tables["k_old"]["k"], K_UNIFORM, rtol=1e-3)
+    np.testing.assert_allclose(fits["k_alpha"], K_UNIFORM, rtol=2e-3)
+    # k_alpha does not depend on alpha here: a = 0.9, b = 0 within errors, and no growth with n
+    km = tables["k_model"]
+    np.testing.assert_allclose(km["a"], K_UNIFORM, atol=5 * km["a_se"].max())
+    assert (np.abs(km["b"]) < 5 * km["b_se"]).all()
+    pooled = tables["k_growth"][tables["k_growth"]["alpha"] == "pooled"].iloc[0]
+    assert pooled["ci95_low"] < 0 < pooled["ci95_high"]
     # the window is the first e-fold of cooling
     np.testing.assert_allclose(fits["window_tau_end"] * fits["two_gamma"], 1.0, atol=0.05)
     curves = tables["curves"]
@@ -36,18 +42,20 @@ def test_haff_recovers_an_exact_cooling_rate_and_k():
     np.testing.assert_allclose(curves["T_rel_mean"], np.exp(curves["ln_T_rel_mean"]), rtol=1e-3)
     assert tables["onsets"].empty
     s = haff.summarise(tables)
-    assert s["k_point_range"] == pytest.approx([K_UNIFORM, K_UNIFORM], rel=2e-3) and s["alpha_range"] == [0.6, 0.9]
+    assert s["alpha_range"] == [0.6, 0.9] and s["ok"] == 6
     text = haff.render(s)
-    assert "| 1,000 | 0.900" in text and "from α = 0.6 to 0.9" in text
+    assert "| 1,000 | 0.900" in text and "α = 0.6 … 0.9" in text
 
 
 def test_haff_lists_collapse_onsets_of_the_figure_n():
-    runs = haff_runs(1000, 0.9, range(2))
+    runs = haff_runs(1000, 0.9, range(3), noise=1e-4)
     runs[1].attrs.update(collapse_detected=1, collapse_tau=3.5)
-    tables = haff.compute({"series": [temperature_series(runs)]}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=1000)
+    other = temperature_series(haff_runs(1000, 0.8, range(3), noise=1e-4))
+    tables = haff.compute({"series": [temperature_series(runs), other]}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=1000)
     assert tables["onsets"].to_dict("records") == [{"n": 1000, "alpha": 0.9, "seed": 1, "collapse_tau": 3.5}]
     # and the window ends before 0.9 times the earliest onset
-    assert tables["fits"]["window_tau_end"].iloc[0] < 0.9 * 3.5
+    fits = tables["fits"].set_index("alpha")
+    assert fits.loc[0.9, "window_tau_end"] < 0.9 * 3.5 and fits.loc[0.9, "window_end_reason"] == "collapse"
 
 
 def cluster_run(seed, collapse=True):
@@ -84,15 +92,19 @@ def test_velocity_pools_densities_that_integrate_to_one_and_reads_a_uniform_kurt
     uniform = np.where(np.abs(c) < math.sqrt(3), 25, 0)  # uniform on [-sqrt 3, sqrt 3]: unit variance
     runs = [run(s, n=int(uniform.sum()), histogram=(("histogram_tau", "c"), np.stack([uniform, uniform])),
                 histogram_tau_coord=("histogram_tau", [0.0, 5.0]), c_coord=("c", c), c_edge_coord=("c_edge", edges),
-                tau=[0.0, 5.0], ln_T=[0.0, -1.0], t=[1e-300, 1.0]) for s in range(3)]
+                tau=[0.0, 5.0], ln_T=[0.0, -1.0], t=[1e-300, 1.0],
+                c2=("moments_tau", [1.0, 1.0]), c4=("moments_tau", [1.8, 2.0 + 0.1 * s]), moments_tau_coord=("moments_tau", [0.0, 5.0]))
+            for s in range(3)]
     tables = velocity.compute({"runs": runs})
     d = tables["distributions"]
     for _, g in d.groupby("tau"):
         assert float(np.sum(g["density"] * (g["c_hi"] - g["c_lo"]))) == pytest.approx(1.0)
         assert (g["seeds"] == 3).all()
     s = velocity.summarise(tables)
+    # the kurtosis is that of the grains' own moments, mean over seeds with its se
     assert s["tau"] == [0.0, 5.0]
-    assert s["kurtosis"][0] == pytest.approx(KURTOSIS_UNIFORM, abs=0.02)  # binned: 1.8 up to the bin width
+    assert s["kurtosis"] == pytest.approx([KURTOSIS_UNIFORM, 2.1]) and s["kurtosis_se"][1] == pytest.approx(0.1 / math.sqrt(3))
+    assert "2.100 ± 0.058 (τ = 5)" in velocity.render(s)
 
 
 def test_k_windows_gives_the_exact_k_in_every_window():
@@ -150,20 +162,20 @@ def test_stiff_counts_statuses_and_non_finite_cells():
     assert s["ledger_error_max"] == 1e-15 and s["nan_or_inf_cells"] == 3
 
 
-def test_cost_ladder_error_shrinks_as_one_over_root_seeds():
+def test_cost_ladder_error_shrinks_as_one_over_root_seeds_and_costs_collisions():
     rng = np.random.default_rng(3)
     series = [temperature_series(haff_runs(n, 0.9, range(8), noise=0.05, rng=rng)) for n in (100, 1000)]
-    cpu = {(n, 0.9, s): 1.0 for n in (100, 1000) for s in range(8)}
-    kser = haff_series([100], [0.8, 0.9], seeds=4, noise=0.05)  # noise: k_fit weights by 1/se^2
-    kcpu = {(100, a, s): 1.0 for a in (0.8, 0.9) for s in range(4)}
-    tables = cost.compute({"gamma": {"uniform": (series, cpu)}, "k": (kser, kcpu)}, ladder=[2, 8], targets=[1.0, 1e-9])
+    tables = cost.compute({"gamma": {"uniform": series}}, ladder=[2, 8], targets=[1.0, 1e-9], depth=(0, 1), collapse_margin=0.9, min_points=5)
     g = tables["gamma"]
     for n in (100, 1000):
-        e = g[g["n"] == n].sort_values("seeds")["expected_relative_se"].values
-        assert e[0] / e[1] == pytest.approx(2.0)
-        assert set(g[g["n"] == n]["cpu_s"]) == {2.0, 8.0}
-    so = tables["soonest"]
-    assert so["reached"].tolist() == [True, False, True, False]
+        rows = g[g["n"] == n].sort_values("seeds")
+        assert rows["expected_relative_se"].values[0] / rows["expected_relative_se"].values[1] == pytest.approx(2.0)
+        tau_end = float(series[0]["stop_tau"].values[0])
+        assert rows["cost_collisions"].tolist() == pytest.approx([2 * n * tau_end / 2, 8 * n * tau_end / 2])
+    # the synthetic runs follow the theory exactly: no systematic part beyond the noise
+    assert (g["full_relative_deviation"] < 0.05).all()
+    assert tables["soonest"]["reached"].tolist() == [True, False]
+    assert "not reached in the ladder" in cost.render(cost.summarise(tables))
 
 
 def test_run_paths_parse_back():
@@ -196,3 +208,72 @@ def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):
     changed = {k for k, v in digests().items() if v != before[k]}
     assert ("velocity", "compute") in changed and ("haff", "compute") not in changed
     gs.digest.cache_clear()
+
+
+def test_seed_streams_are_reproducible_independent_and_shared_by_name():
+    from granular_gas.workflow import stream_seed
+
+    a = stream_seed("haff", 1000, 0.9, 0)
+    assert a == stream_seed("haff", 1000, 0.9, 0) and 0 <= a < 2**63
+    others = {stream_seed("haff", 1000, 0.8, 0), stream_seed("haff", 3000, 0.9, 0), stream_seed("haff", 1000, 0.9, 1), stream_seed("cluster", 1000, 0.9, 0)}
+    assert a not in others and len(others) == 4
+
+
+def test_a_stalled_clock_marks_a_collapse_in_the_series():
+    # a homogeneous gas cools, and its clock advances as 1/sqrt(T); from tau = 30 the clock stops
+    tau = np.linspace(0, 60, 121)
+    ln_T = -0.05 * tau
+    omega0 = 2.0 / 3.0  # n/L = 1, uniform start on [-1, 1]
+    dt = np.diff(tau) / omega0 * np.exp(-0.5 * ln_T[:-1])
+    dt[tau[1:] > 30] *= 1e-4
+    t = np.concatenate([[0.0], np.cumsum(dt)])
+    healthy = run(0, n=1000, tau=tau, ln_T=ln_T, t=np.maximum(t, 1e-300))
+    t2 = np.concatenate([[0.0], np.cumsum(np.diff(tau) / omega0 * np.exp(-0.5 * ln_T[:-1]))])
+    fine = run(1, n=1000, tau=tau, ln_T=ln_T, t=np.maximum(t2, 1e-300))
+    s = temperature_series([healthy, fine])
+    assert s["collapsed"].values.tolist() == [1, 0]
+    assert abs(float(s["collapse_tau"].values[0]) - 30.0) <= 1.0 and np.isnan(s["collapse_tau"].values[1])
+    assert np.isnan(s["engine_collapse_tau"].values).all()
+
+
+def test_regularisation_variants_are_paired_seed_by_seed():
+    from granular_gas.studies import regularization
+
+    tau = np.linspace(0, 10, 11)
+
+    def runs(shift, seeds=(10, 11, 12)):
+        # the same seed-to-seed scatter (0.3 per seed) in every variant, and a shift of 0.05 between them
+        return [run(s, n=100, tau=tau, ln_T=-(1.0 + 0.3 * (s - 11) + shift) * tau / 10, t=np.maximum(tau, 1e-300),
+                    regularization="tc", t_c=1e-8) for s in seeds]
+
+    data = {"variants": [("cluster", "tc", 1e-8, runs(0.0)), ("cluster", "tc", 1e-6, runs(0.05))]}
+    tables = regularization.compute(data, scenes={"cluster": {}}, references={"cluster": ["tc", 1e-8]})
+    p = tables["paired"].iloc[0]
+    assert p["parameter"] == 1e-6 and p["pairs"] == 3
+    assert p["delta_final_ln_T_rel"] == pytest.approx(-0.05) and p["delta_final_ln_T_rel_se"] == pytest.approx(0.0, abs=1e-12)
+    assert p["delta_ln_T_rel_equal_t"] == pytest.approx(-0.05)
+    # unpaired, the same shift hides inside the scatter between seeds
+    c = tables["convergence"].set_index("parameter")
+    assert c.loc[1e-6, "final_ln_T_rel_se"] == pytest.approx(0.3 / math.sqrt(3))
+    text = regularization.render(regularization.summarise(tables))
+    assert "Δ ln T at equal τ -0.050 ± 0.000" in text and "(3 pairs)" in text
+
+
+def test_one_seed_reports_no_error_bar():
+    from granular_gas.analysis.convergence import mean_se
+
+    m, se = mean_se([-4.42])
+    assert m == -4.42 and math.isnan(se)
+
+
+def test_calibration_scene_runs_the_whole_estimator_on_replicates():
+    from granular_gas.studies import calibration
+
+    tables = calibration.compute({}, replicates=4, seeds=3, n=[100, 200], alpha=[0.8, 0.9], haff_times=2, points=41, init="uniform",
+                                 depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, stream="test")
+    t = tables["calibration"]
+    assert set(tables["numbers"]["replicate"]) == {0, 1, 2, 3}
+    per = t[~t["quantity"].str.startswith("all ")]
+    assert len(per) >= 8 and (per["R"] == 4).all() and np.isfinite(per["ratio"]).all()
+    s = calibration.summarise(tables)
+    assert s["replicates"] == 4 and "4 independent replicate ensembles" in calibration.render(s)

@@ -36,10 +36,15 @@ def test_quick_preset_runs_end_to_end(done):
     for f in FIGURES:
         for ext in ("png", "pdf"):
             assert (done / "out" / "figures" / f"{f}.{ext}").stat().st_size > 1000
-    k = (done / "out" / "tables" / "k_vs_n.csv").read_text().splitlines()
-    assert k[0].startswith("n,k,k_se")
+    import pandas as pd
+
     quick = yaml.safe_load((done / "quick.yaml").read_text())
-    assert len(k) == 1 + len(quick["ensembles"]["haff"]["n"])  # one row per n
+    fits = pd.read_csv(done / "out" / "tables" / "haff_fits.csv")
+    h = quick["ensembles"]["haff"]
+    assert len(fits) == len(h["n"]) * len(h["alpha"]) and fits["k_alpha_se"].gt(0).all()
+    model = pd.read_csv(done / "out" / "tables" / "k_model.csv")
+    assert sorted(model["n"]) == sorted(h["n"])  # one fit of k_alpha(alpha) per n
+    assert (done / "out" / "tables" / "error_calibration.csv").stat().st_size > 100
     # the simulate rule recorded its time and memory
     bench = list((done / "out" / "benchmarks" / "simulate").rglob("*.tsv"))
     assert len(bench) == sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))

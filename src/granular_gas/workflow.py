@@ -93,8 +93,25 @@ def _grid(spec, end, alpha):
     return [float(t) for t in spec]  # beyond tau_end: RunParameters says so
 
 
+def stream_seed(stream, n, alpha, seed):
+    """The random seed of run ``seed`` of the point (n, alpha) of a seed stream.
+
+    Every (stream, n, alpha, seed index) has its own stream of random numbers
+    (numpy's SeedSequence, with entropy from a hash of the run's key), so the
+    points of one fit are independent, yet every run is reproducible.
+    Ensembles derived from a scene (its regularisation variants) share its
+    stream: their runs start from the same states, and comparisons are paired.
+    """
+    key = f"{stream}/n~{fmt(n)}/alpha~{fmt(alpha)}/seed~{int(seed)}".encode()
+    entropy = int.from_bytes(hashlib.sha256(key).digest()[:16], "little")
+    return int(np.random.SeedSequence(entropy).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
 def run_parameters(ens, n, alpha, seed):
-    """Keyword arguments of :func:`granular_gas.simulate` for one run of ``ens``."""
+    """Keyword arguments of :func:`granular_gas.simulate` for run ``seed`` (an index) of ``ens``.
+
+    ``ens["seed_stream"]`` names the ensemble's stream of seeds (see :func:`stream_seed`).
+    """
     n = int(n)
     alpha = float(alpha)
     end = tau_end(ens, alpha)
@@ -105,7 +122,7 @@ def run_parameters(ens, n, alpha, seed):
         alpha=alpha,
         boundary=ens["boundary"],
         init=ens["init"],
-        seed=int(seed),
+        seed=stream_seed(ens["seed_stream"], n, alpha, seed),
         tau_end=end,
         regularization=ens.get("regularization", "none"),
         on_collapse=ens.get("on_collapse", "stop"),

@@ -30,6 +30,7 @@ ensembles:
     tau_end: 40
     record:
       histogram: [0, 5, 10, 20, 40]
+      moments: [0, 5, 10, 20, 40]
   ladder: {n: [100, 1000], min_seeds: 3}
   ladder_gauss: {n: [100, 1000], min_seeds: 3}
   chaos: {n: [10000], min_seeds: 2}
@@ -39,6 +40,7 @@ figures:
   temperature: {n: 1000}
 stiff:
   budget: {max_events: 2000000, wall_time: 5.0}
+calibration: {replicates: 12, n: [300, 1000]}
 numerics:
   ledger: {tau_end: [10, 100, 1000]}
   elastic: {t_end: [10, 100, 1000]}

@@ -16,6 +16,11 @@ ENGINE = gw.engine_digest()
 STYLE = config["figures"].get("style", {})
 
 
+# each ensemble draws its seeds from a stream of its own name unless it says otherwise
+for _name, _ens in config["ensembles"].items():
+    _ens.setdefault("seed_stream", _name)
+
+
 def ensemble(name):
     return config["ensembles"][name]
 
@@ -115,6 +120,13 @@ wildcard_constraints:
     study="|".join(gs.STUDIES),
 
 
+def figure_seed():
+    """The random seed of figure 6's run (the config names it by its index among the ensemble's seeds)."""
+    c = config["figures"]["clusters"]
+    ens = ensemble(c["ensemble"])
+    return gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], c["seed"])["seed"]
+
+
 def run_params(wildcards):
     return gw.run_parameters(ensemble(wildcards.ensemble), int(wildcards.n), float(wildcards.alpha), int(wildcards.seed))
 
@@ -181,6 +193,17 @@ def regularization_inputs():
     return {f"{scene}/{model}/{value}": ensemble_runs(name) for scene, model, value, name in REG_VARIANTS}
 
 
+def regularization_references():
+    """{scene: [model, value]}: each scene's own regularisation, the reference of the paired comparison."""
+    out = {}
+    for scene in config.get("regularization_study", {}).get("scenes", {}):
+        ens = ensemble(scene)
+        model = ens.get("regularization", "none")
+        if model in ("tc", "cutoff"):
+            out[scene] = [model, float(ens["t_c" if model == "tc" else "delta"])]
+    return out
+
+
 def regularization_variants():
     """The study's variants with their run files, for the rule's params."""
     return [(scene, model, value, ensemble_runs(name)) for scene, model, value, name in REG_VARIANTS]
@@ -189,17 +212,24 @@ def regularization_variants():
 # -- the studies: where each one's tables and figures live ---------------------
 # table name -> file (tables/<file>.csv); the study's compute returns these names
 TABLES = {
-    "haff": {"fits": "haff_fits", "k": "k_vs_n", "curves": "temperature_curves", "onsets": "collapse_onsets"},
+    "haff": {
+        "fits": "haff_fits", "k_model": "k_model", "k_residuals": "k_model_residuals", "k_growth": "k_growth",
+        "k_old": "k_vs_n", "variance_model": "variance_model", "curves": "temperature_curves", "onsets": "collapse_onsets",
+    },
+    "calibration": {"calibration": "error_calibration", "numbers": "error_calibration_replicates"},
     "clusters": {"clusters": "clusters", "snapshot": "cluster_snapshot", "runs": "cluster_runs"},
-    "velocity": {"distributions": "velocity_distributions", "runs": "velocity_runs"},
+    "velocity": {"distributions": "velocity_distributions", "moments": "velocity_moments", "runs": "velocity_runs"},
     "k_windows": {"k": "k_windows"},
     "chaos": {"rates": "chaos_rates", "prediction": "chaos_prediction", "onsets": "chaos_onsets"},
     "late": {"curves": "physical_time_curves", "exponents": "late_exponent"},
     "shape": {"shape": "velocity_shape", "distributions": "velocity_shape_distributions"},
-    "regularization": {"convergence": "regularization_convergence", "curves": "regularization_curves", "sizes": "regularization_cluster_sizes"},
+    "regularization": {
+        "convergence": "regularization_convergence", "paired": "regularization_paired",
+        "curves": "regularization_curves", "sizes": "regularization_cluster_sizes",
+    },
     "stiff": {"cases": "stiff_cases"},
     "numerics": {"error": "numerics_error"},
-    "cost": {"gamma": "gamma_error_vs_cpu", "k": "k_error_vs_cpu", "soonest": "soonest"},
+    "cost": {"gamma": "gamma_error_vs_cost", "soonest": "soonest"},
 }
 # figure key (the study's plot) -> (file under figures/, caption, report category)
 FIGURES = {
@@ -209,6 +239,7 @@ FIGURES = {
         "fig4": ("fig4_haff_fit", "fig4.rst", "Figures"),
         "fig5": ("fig5_k_vs_n", "fig5.rst", "Figures"),
     },
+    "calibration": {"error_calibration": ("error_calibration", "calibration.rst", "Accuracy")},
     "clusters": {"fig6": ("fig6_clusters", "fig6.rst", "Figures")},
     "velocity": {"fig7": ("fig7_velocity_distributions", "fig7.rst", "Figures")},
     "k_windows": {"k_windows": ("k_windows", "k_windows.rst", "Beyond the paper")},
@@ -218,7 +249,7 @@ FIGURES = {
     "regularization": {"regularization_convergence": ("regularization_convergence", "regularization.rst", "Accuracy")},
     "stiff": {"stiff_cases": ("stiff_cases", "stiff_cases.rst", "Accuracy")},
     "numerics": {"numerics_error": ("numerics_error", "numerics.rst", "Accuracy")},
-    "cost": {"error_vs_cpu": ("error_vs_cpu", "error_vs_cpu.rst", "Accuracy")},
+    "cost": {"error_vs_cost": ("error_vs_cost", "error_vs_cpu.rst", "Accuracy")},
 }
 # the first table of a study goes into the report with the study's first caption
 ACTIVE = [s for s in gs.STUDIES if s in TABLES]

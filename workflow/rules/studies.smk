@@ -27,6 +27,31 @@ rule haff:
         "../scripts/step.py"
 
 
+rule calibration:
+    # an engine step: it runs its own replicate ensembles (kept in memory only)
+    input:
+        warm=ancient(rules.warm_up.output.flag),
+    output:
+        **table_outputs("calibration"),
+    log:
+        f"{OUT}/logs/calibration.log",
+    params:
+        step="compute",
+        study="calibration",
+        options=dict(
+            **config["calibration"],
+            depth=config["haff_fit"]["depth"],
+            collapse_margin=config["haff_fit"]["collapse_margin"],
+            min_points=config["haff_fit"]["min_points"],
+        ),
+        engine=ENGINE,
+        code=gs.digest("calibration", "compute"),
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
 rule clusters:
     input:
         runs=ensemble_runs(config["figures"]["clusters"]["ensemble"]),
@@ -40,7 +65,7 @@ rule clusters:
         options=dict(
             gap_fraction=config["figures"]["clusters"]["gap_fraction"],
             min_grains=config["figures"]["clusters"]["min_grains"],
-            seed=config["figures"]["clusters"]["seed"],
+            seed=figure_seed(),
         ),
         code=gs.digest("clusters", "compute"),
     localrule: True
@@ -161,7 +186,7 @@ rule regularization:
     params:
         step="compute",
         study="regularization",
-        options=dict(scenes=config["regularization_study"]["scenes"]),
+        options=dict(scenes=config["regularization_study"]["scenes"], references=regularization_references()),
         code=gs.digest("regularization", "compute"),
     localrule: True
     conda:
@@ -211,9 +236,6 @@ rule numerics:
 rule cost:
     input:
         **{f"series_{start}": ensemble_series(name) for start, name in config["error_vs_cpu"]["ensembles"].items()},
-        **{f"bench_{start}": benchmarks([name]) for start, name in config["error_vs_cpu"]["ensembles"].items()},
-        series_k=ensemble_series(config["error_vs_cpu"]["k_ensemble"]),
-        bench_k=benchmarks([config["error_vs_cpu"]["k_ensemble"]]),
     output:
         **table_outputs("cost"),
     log:
@@ -221,7 +243,13 @@ rule cost:
     params:
         step="compute",
         study="cost",
-        options=dict(ladder=config["error_vs_cpu"]["seeds"], targets=config["error_vs_cpu"]["targets"]),
+        options=dict(
+            ladder=config["error_vs_cpu"]["seeds"],
+            targets=config["error_vs_cpu"]["targets"],
+            depth=config["haff_fit"]["depth"],
+            collapse_margin=config["haff_fit"]["collapse_margin"],
+            min_points=config["haff_fit"]["min_points"],
+        ),
         code=gs.digest("cost", "compute"),
     localrule: True
     conda:

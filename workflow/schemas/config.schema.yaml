@@ -43,6 +43,7 @@ properties:
         grains_per_point: {type: integer, minimum: 1, description: "Seeds per (n, alpha) = max(min_seeds, ceil(grains_per_point / n)), so that the statistics are alike across n."}
         min_seeds: {type: integer, minimum: 1, description: Fewest seeds per (n, alpha); at least 2 for an error bar from the scatter.}
         first_seed: {type: integer, minimum: 0, default: 0, description: Seeds are first_seed, first_seed + 1, ...}
+        seed_stream: {type: string, pattern: "^[A-Za-z0-9_.+-]+$", description: "Name of the ensemble's stream of seeds (default: its own name); every (stream, n, alpha, seed index) draws independent random numbers, and ensembles sharing a stream start from the same states (paired comparisons)."}
         tau_end: {type: number, minimum: 0, description: "End of every run, in tau = 2N/n (give this or haff_times)."}
         haff_times: {type: number, exclusiveMinimum: 0, description: "End of the runs in Haff times: tau_end = haff_times / (1 - alpha^2)."}
         max_events: {type: integer, minimum: 1, description: Event budget per run (a safety net; default none).}
@@ -69,6 +70,20 @@ properties:
           then: {required: [t_c]}
         - if: {properties: {regularization: {const: cutoff}}, required: [regularization]}
           then: {required: [delta]}
+
+  calibration:
+    type: object
+    additionalProperties: false
+    required: [replicates, seeds, n, alpha, haff_times, points]
+    description: "The error-calibration scene: the Haff estimator repeated on independent replicate ensembles (tables/error_calibration.csv)."
+    properties:
+      replicates: {type: integer, minimum: 3, description: "Independent replicate ensembles (at least 10 for a useful ratio: its relative error is about 1/sqrt(2(R-1)))."}
+      seeds: {type: integer, minimum: 2, description: Seeds per (n, alpha) point of one replicate.}
+      n: {type: array, minItems: 1, items: {type: integer, minimum: 2}, description: Numbers of grains (L = n).}
+      alpha: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, description: Restitution coefficients.}
+      haff_times: {type: number, exclusiveMinimum: 0, description: "Run length in Haff times 1/(1 - alpha^2)."}
+      points: {type: integer, minimum: 10, description: Temperature records per run.}
+      init: {enum: [uniform, gaussian], default: uniform, description: Initial velocity distribution.}
 
   haff_fit:
     type: object
@@ -195,7 +210,7 @@ properties:
   error_vs_cpu:
     type: object
     additionalProperties: false
-    required: [ensembles, k_ensemble, seeds, targets]
+    required: [ensembles, seeds, targets]
     description: Statistical error against the CPU time spent.
     properties:
       ensembles:
@@ -205,7 +220,6 @@ properties:
         properties:
           uniform: {type: string}
           gaussian: {type: string}
-      k_ensemble: {type: string, description: The ensemble whose k is costed (several alpha).}
       seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1, description: Numbers of seeds in the ladder.}
       targets: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "Errors for which the cheapest (n, seeds) is named."}
 

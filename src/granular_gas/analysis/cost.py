@@ -1,76 +1,53 @@
-"""Statistical error against CPU time: which (n, seeds) buys a given error soonest.
+"""Statistical error against cost: which (n, seeds) buys a given error soonest.
 
-For every n of an ensemble and every number of seeds S in a ladder, 2 gamma
-(or k) is fitted from the first S seeds only, with the same window rule as
-the main fit, and set against the CPU seconds those S runs took (Snakemake's
-benchmark records).  The deviation from kinetic theory is reported next to the
-standard error, so that a bias larger than the error is visible.
+The cost of a run is its number of grain-grain collisions, n tau_end / 2 (the
+engine's work, machine-independent; seconds on one machine follow from its
+collision rate).  For every n of an ensemble and every number of seeds S in
+a ladder, 2 gamma is fitted from the first S seeds with the same window rule
+as the main fit; its expected error is the calibrated variance model's
+sd(one seed)/sqrt(S), and its deviation from kinetic theory (the systematic
+part: the distribution relaxes inside the window) is reported beside it.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 
-from .haff import COLLAPSE_MARGIN, WINDOW_DEPTH, fit_point, k_fit
+from .errors import model_sd_one
 
 
-def _subset(series, s):
-    sub = series.isel(seed=slice(0, s))
-    mean = np.nanmean(sub["ln_T_seed"].values, axis=0)
-    return sub.assign(ln_T_mean=("tau", mean))
+def collisions(series):
+    """{seed: grain-grain collisions} of the runs of one series (n tau/2 at each run's end)."""
+    n = int(series.attrs["n"])
+    return {int(s): 0.5 * n * float(t) for s, t in zip(series["seed"].values, series["stop_tau"].values)}
 
 
-def gamma_ladder(series_list, cpu, ladder, k_theory, depth=WINDOW_DEPTH, collapse_margin=COLLAPSE_MARGIN):
-    """Rows (n, seeds, cpu_s, two_gamma, se, relative se, deviation from theory).
+def gamma_ladder(series_list, fits, model, ladder, k_theory, fit_subset):
+    """Rows (n, alpha, seeds, cost, two_gamma, se from the S seeds, expected se, deviation from theory).
 
-    ``cpu[(n, alpha, seed)]`` is the CPU time of one run.
+    ``fits``: the full-ensemble point table (with model errors); ``fit_subset(series, S)``
+    refits 2 gamma from the first S seeds.
     """
     rows = []
     for series in series_list:
-        n = int(series.attrs["n"])
-        alpha = float(series.attrs["alpha"])
-        seeds = series["seed"].values
-        full = fit_point(series, depth=depth, collapse_margin=collapse_margin)
-        # the scatter of one seed, from all of them: a two-seed standard error
-        # is itself too uncertain to choose by
-        sd_one = full["two_gamma_se"] * math.sqrt(seeds.size)
+        n, alpha = int(series.attrs["n"]), float(series.attrs["alpha"])
+        cost = collisions(series)
+        seeds = [int(s) for s in series["seed"].values]
+        sd1, _ = model_sd_one(model, n, alpha)
+        theory = k_theory * (1 - alpha * alpha)
+        full = fits[(fits["n"] == n) & (fits["alpha"] == alpha)].iloc[0]
         for s in ladder:
-            if s > seeds.size or s < 2:
+            if s > len(seeds) or s < 2:
                 continue
-            r = fit_point(_subset(series, s), depth=depth, collapse_margin=collapse_margin)
-            theory = k_theory * (1 - alpha * alpha)
+            r = fit_subset(series, s)
             rows.append({
-                "n": n, "alpha": alpha, "seeds": s,
-                "cpu_s": float(sum(cpu[(n, alpha, int(x))] for x in seeds[:s])),
-                "two_gamma": r["two_gamma"], "two_gamma_se": r["two_gamma_se"],
-                "relative_se": r["two_gamma_se"] / r["two_gamma"],
-                "expected_relative_se": sd_one / math.sqrt(s) / full["two_gamma"],
+                "n": n, "alpha": alpha, "seeds": s, "cost_collisions": float(sum(cost[x] for x in seeds[:s])),
+                "two_gamma": r["two_gamma"], "two_gamma_se_sample": r["se_sample"],
+                "expected_se": float(sd1) / np.sqrt(s), "expected_relative_se": float(sd1) / np.sqrt(s) / full["two_gamma"],
                 "theory": theory, "relative_deviation": abs(r["two_gamma"] / theory - 1),
+                "full_relative_deviation": abs(full["two_gamma"] / theory - 1),
             })
-    return pd.DataFrame(rows)
-
-
-def k_ladder(series_list, cpu, k_theory, depth=WINDOW_DEPTH, collapse_margin=COLLAPSE_MARGIN):
-    """Rows (n, seeds, cpu_s, k, k_se, deviation) with k from the first S seeds of every alpha."""
-    by_n = {}
-    for s in series_list:
-        by_n.setdefault(int(s.attrs["n"]), []).append(s)
-    rows = []
-    for n, group in sorted(by_n.items()):
-        most = min(int(s.sizes["seed"]) for s in group)
-        full = pd.DataFrame([fit_point(s, depth=depth, collapse_margin=collapse_margin) for s in group])
-        k_full, k_se_full, _, _ = k_fit(full["one_minus_alpha2"], full["two_gamma"], full["two_gamma_se"])
-        for count in range(2, most + 1):
-            fits = [fit_point(_subset(s, count), depth=depth, collapse_margin=collapse_margin) for s in group]
-            f = pd.DataFrame(fits)
-            k, k_se, chi2, m = k_fit(f["one_minus_alpha2"], f["two_gamma"], f["two_gamma_se"])
-            cpu_s = sum(cpu[(n, float(s.attrs["alpha"]), int(x))] for s in group for x in s["seed"].values[:count])
-            rows.append({"n": n, "seeds": count, "cpu_s": float(cpu_s), "k": k, "k_se": k_se, "chi2_per_dof": chi2,
-                         "expected_k_se": k_se_full * math.sqrt(most / count),
-                         "k_theory": k_theory, "deviation": abs(k - k_theory)})
     return pd.DataFrame(rows)
 
 
@@ -80,8 +57,8 @@ def soonest(table, error_column, targets):
     for target in targets:
         ok = table[table[error_column] <= target]
         if len(ok):
-            best = ok.sort_values("cpu_s").iloc[0]
-            out.append({"target": target, "n": int(best["n"]), "seeds": int(best["seeds"]), "cpu_s": float(best["cpu_s"]), "reached": True})
+            best = ok.sort_values("cost_collisions").iloc[0]
+            out.append({"target": target, "n": int(best["n"]), "seeds": int(best["seeds"]), "cost_collisions": float(best["cost_collisions"]), "reached": True})
         else:
-            out.append({"target": target, "n": 0, "seeds": 0, "cpu_s": 0.0, "reached": False})
+            out.append({"target": target, "n": 0, "seeds": 0, "cost_collisions": 0.0, "reached": False})
     return pd.DataFrame(out)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 
@@ -46,3 +47,22 @@ def kurtosis_from_histogram(density, c, width):
     m2 = np.sum(w * c**2, axis=-1) / np.sum(w, axis=-1)
     m4 = np.sum(w * c**4, axis=-1) / np.sum(w, axis=-1)
     return m4 / m2**2
+
+
+def grain_kurtosis(runs):
+    """Kurtosis <c^4>/<c^2>^2 of the grains' own velocities (not of clipped histograms),
+    mean over the seeds that reached each tau, with its standard error over seeds."""
+    rows = []
+    taus = sorted({float(t) for r in runs if "moments_tau" in r.coords for t in r["moments_tau"].values})
+    for tau in taus:
+        have = [r for r in runs if "moments_tau" in r.coords and tau in r["moments_tau"].values]
+        m2 = np.array([float(r["c2"].sel(moments_tau=tau)) for r in have])
+        m4 = np.array([float(r["c4"].sel(moments_tau=tau)) for r in have])
+        if len(have) >= 2:
+            from .errors import moment_summary
+
+            m = moment_summary(m2, m4)
+            rows.append({"tau": tau, "seeds": len(have), "kurtosis": m["kurtosis"], "kurtosis_se": m["kurtosis_se"]})
+        else:
+            rows.append({"tau": tau, "seeds": len(have), "kurtosis": float(m4[0] / m2[0] ** 2), "kurtosis_se": np.nan})
+    return pd.DataFrame(rows, columns=["tau", "seeds", "kurtosis", "kurtosis_se"])

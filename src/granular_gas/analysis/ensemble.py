@@ -8,6 +8,7 @@ import numpy as np
 import xarray as xr
 
 from ..output import open_run
+from .collapse import detect_in_run
 
 
 def _sd(values, columns):
@@ -48,8 +49,14 @@ def temperature_series(paths):
     sd = _sd(ln_t, multi)
     rel = np.exp(ln_t - ln_t[:, :1])  # T/T0 per seed
     ref = runs[0]
-    collapsed = np.array([int(r.attrs["collapse_detected"]) for r in runs])
-    onset = np.array([float(r.attrs.get("collapse_tau", np.nan)) for r in runs])
+    engine = np.array([float(r.attrs.get("collapse_tau", np.nan)) for r in runs])
+    slow = [detect_in_run(r) if "tau" in r.coords else {"onset_tau": None, "onset_t": None} for r in runs]
+    slow_tau = np.array([np.nan if d["onset_tau"] is None else d["onset_tau"] for d in slow])
+    slow_t = np.array([np.nan if d["onset_t"] is None else d["onset_t"] for d in slow])
+    # the onset of a collapse by either sign: the engine's (zero-time runs,
+    # merged velocities) or a stalled physical clock (analysis.collapse)
+    onset = np.fmin(engine, slow_tau)
+    collapsed = np.isfinite(onset).astype(np.int64)
     ds = xr.Dataset(
         {
             "ln_T_seed": (("seed", "tau"), ln_t, {"long_name": "ln T per seed (missing past the run's end)", "units": "1"}),
@@ -59,8 +66,11 @@ def temperature_series(paths):
             "T_rel_mean": ("tau", np.nanmean(rel, axis=0), {"long_name": "mean over seeds of T/T0", "units": "1"}),
             "T_rel_sd": ("tau", _sd(rel, multi), {"long_name": "standard deviation over seeds of T/T0", "units": "1"}),
             "count": ("tau", count.astype(np.int64), {"long_name": "seeds whose run reached tau", "units": "1"}),
-            "collapsed": ("seed", collapsed.astype(np.int64), {"long_name": "1 if the run stopped at an inelastic collapse", "units": "1"}),
-            "collapse_tau": ("seed", onset, {"long_name": "tau of the collapse onset (missing: no collapse)", "units": "1"}),
+            "collapsed": ("seed", collapsed, {"long_name": "1 if the run collapsed (detected by the engine or by a stalled clock)", "units": "1"}),
+            "collapse_tau": ("seed", onset, {"long_name": "tau of the collapse onset, the earlier of the engine's and the stalled clock's (missing: none)", "units": "1"}),
+            "engine_collapse_tau": ("seed", engine, {"long_name": "tau of the collapse onset the engine detected (missing: none)", "units": "1"}),
+            "slow_collapse_tau": ("seed", slow_tau, {"long_name": "tau at which the physical clock began to stall (analysis.collapse; missing: never)", "units": "1"}),
+            "slow_collapse_t": ("seed", slow_t, {"long_name": "physical time at which the clock began to stall (missing: never)", "units": "1"}),
             "stop_tau": ("seed", np.array([float(r.attrs["final_tau"]) for r in runs]), {"long_name": "tau at the end of the run", "units": "1"}),
             "regularized_fraction": ("seed", np.array([float(r.attrs["regularized_fraction"]) for r in runs]), {"long_name": "fraction of collisions made elastic", "units": "1"}),
             "wall_time_s": ("seed", np.array([float(r.attrs["wall_time_s"]) for r in runs]), {"long_name": "engine wall time", "units": "s"}),

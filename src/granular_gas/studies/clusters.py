@@ -12,7 +12,7 @@ import pandas as pd
 
 from ..analysis.clusters import find_clusters
 from ..output import open_run
-from .runs import regularization_note, run_row
+from .runs import past_collapse_note, regularization_note, run_row
 
 
 def load(inputs):
@@ -72,4 +72,5 @@ def plot(tables, outputs, style):
     run = tables["runs"][tables["runs"]["seed"] == seed].iloc[0]
     shown = tables["clusters"][tables["clusters"]["seed"] == seed]
     note = regularization_note(run["regularization"], run["t_c"], run["delta"], run["regularized_fraction"])
+    note += past_collapse_note(tables["runs"][tables["runs"]["seed"] == seed])
     clusters(snap, shown, run, outputs["fig6"], note, style=style)

@@ -9,19 +9,66 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis.haff import fit_table, k_table
+from ..analysis.errors import fit_variance_model, k_alpha_fit, k_growth, k_origin, point_table, with_model_errors
 from ..output import open_run
+
+# Exponents of the variance model, var of one seed's slope ~ (1 - alpha^2)^p n^-q,
+# fixed where an ensemble cannot fit them well: p = 3.16 +- 0.06, q = 1.02 +- 0.04
+# measured over n = 300-30000 with 8-24 seeds per point (bench/variance_model_check.py).
+FIXED_C_EXPONENT = 3.16
+FIXED_N_EXPONENT = 1.0
+# an exponent is fitted only over at least this many distinct values and pooled degrees of freedom
+FREE_EXPONENT_VALUES = 3
+FREE_EXPONENT_DOF = 20
 
 
 def load(inputs):
     return {"series": [open_run(p) for p in inputs["series"]]}
 
 
+def point_fits(series, depth, collapse_margin, min_points):
+    """2 gamma per (n, alpha) with the ensemble's pooled error model, k_alpha and its error; (table, model).
+
+    Each point's error comes from a variance model fitted once over all the
+    points of the ensemble (:func:`granular_gas.analysis.errors.fit_variance_model`),
+    not from the point's own few seeds, whose scatter would set the weights.
+    """
+    points = [{"n": int(s.attrs["n"]), "alpha": float(s.attrs["alpha"]), "tau": s["tau"].values,
+               "ln_T_seed": s["ln_T_seed"].values, "collapse_tau": s["collapse_tau"].values} for s in series]
+    table = point_table(points, depth=tuple(depth), collapse_margin=collapse_margin, min_points=min_points)
+    extra = pd.DataFrame([{"n": int(s.attrs["n"]), "alpha": float(s.attrs["alpha"]), "runs": int(s.sizes["seed"]),
+                           "collapsed_seeds": int(s["collapsed"].sum())} for s in series])
+    table = table.merge(extra, on=["n", "alpha"])
+    table["depth_start"], table["depth_end"] = float(depth[0]), float(depth[1])
+    dof = float((table["seeds"] - 1).clip(lower=0).sum())
+    free = lambda column: table[column].nunique() >= FREE_EXPONENT_VALUES and dof >= FREE_EXPONENT_DOF  # noqa: E731
+    model = fit_variance_model(
+        table,
+        n_exponent=None if free("n") else FIXED_N_EXPONENT,
+        c_exponent=None if free("alpha") else FIXED_C_EXPONENT,
+    )
+    model["fixed"] = ", ".join(name for name, column in (("c_exponent", "alpha"), ("n_exponent", "n")) if not free(column)) or "none"
+    return with_model_errors(table, model), model
+
+
 def compute(data, depth, collapse_margin, min_points, figure_n):
     series = data["series"]
-    fits = fit_table(series, depth=tuple(depth), collapse_margin=collapse_margin, min_points=min_points)
+    fits, model = point_fits(series, depth, collapse_margin, min_points)
+    k_model, residuals = k_alpha_fit(fits)
+    growth, pooled = k_growth(fits)
+    if pooled:
+        growth = pd.concat([growth, pd.DataFrame([pooled])], ignore_index=True)
     shown = [s for s in series if int(s.attrs["n"]) == int(figure_n)]
-    return {"fits": fits, "k": k_table(fits), "curves": temperature_curves(shown), "onsets": collapse_onsets(shown)}
+    return {
+        "fits": fits,
+        "k_model": k_model,
+        "k_residuals": residuals,
+        "k_growth": growth,
+        "k_old": k_origin(fits, "se_sample"),
+        "variance_model": pd.DataFrame([{k: v for k, v in model.items() if k != "cov"}]),
+        "curves": temperature_curves(shown),
+        "onsets": collapse_onsets(shown),
+    }
 
 
 def temperature_curves(series):
@@ -50,38 +97,75 @@ def collapse_onsets(series):
 
 
 def summarise(tables):
-    k, fits = tables["k"], tables["fits"]
+    fits, km, growth, old, vm = tables["fits"], tables["k_model"], tables["k_growth"], tables["k_old"], tables["variance_model"].iloc[0]
+    per_alpha = growth[growth["alpha"] != "pooled"]
+    pooled = growth[growth["alpha"] == "pooled"]
     return {
-        "k": [{"n": int(r.n), "k": float(r.k), "k_se": float(r.k_se), "chi2_per_dof": float(r.chi2_per_dof)} for r in k.itertuples()],
-        "k_point_range": [float(fits["k_point"].min()), float(fits["k_point"].max())],
+        "k_alpha": [{"n": int(r.n), "alpha": float(r.alpha), "k_alpha": float(r.k_alpha), "se": float(r.k_alpha_se)} for r in fits.itertuples()],
+        "k_model": [{"n": int(r.n), "a": float(r.a), "a_se": float(r.a_se_scaled), "b": float(r.b), "b_se": float(r.b_se_scaled),
+                     "chi2_per_dof": float(r.chi2_per_dof), "dof": int(r.dof)} for r in km.itertuples()],
+        "growth": [{"alpha": float(r.alpha), "slope": float(r.slope), "ci95": [float(r.ci95_low), float(r.ci95_high)],
+                    "n_min": int(r.n_min), "n_max": int(r.n_max)} for r in per_alpha.itertuples()],
+        "pooled_growth": ({"slope": float(pooled["slope"].iloc[0]), "ci95": [float(pooled["ci95_low"].iloc[0]), float(pooled["ci95_high"].iloc[0])]}
+                          if len(pooled) else None),
+        "k_old": [{"n": int(r.n), "k": float(r.k), "k_se": float(r.k_se), "chi2_per_dof": float(r.chi2_per_dof)} for r in old.itertuples()],
+        "variance_model": {"c_exponent": float(vm["c_exponent"]), "n_exponent": float(vm["n_exponent"]), "chi2_per_dof": float(vm["chi2_per_dof"]),
+                           "fixed": str(vm["fixed"])},
         "alpha_range": [float(fits["alpha"].min()), float(fits["alpha"].max())],
         "points": int(len(fits)),
         "ok": int((fits["status"] == "ok").sum()),
         "window_depth": [float(fits["depth_start"].iloc[0]), float(fits["depth_end"].iloc[0])],
         "windows_ended_by_collapse": int((fits["window_end_reason"] == "collapse").sum()),
         "collapsed_runs": int(fits["collapsed_seeds"].sum()),
-        "runs": int(fits["seeds"].sum()),
+        "runs": int(fits["runs"].sum()),
     }
 
 
+def _pm(x, e, digits=4):
+    return f"{x:.{digits}f} ± {e:.{digits}f}"
+
+
 def render(s):
-    lines = ["| n | k (slope of 2γ against 1 − α²) | χ²/dof |", "|---:|---:|---:|"]
-    lines += [f"| {r['n']:,} | {r['k']:.4f} ± {r['k_se']:.4f} | {r['chi2_per_dof']:.2g} |" for r in s["k"]]
-    lo, hi = s["k_point_range"]
+    alphas = sorted({r["alpha"] for r in s["k_alpha"]})
+    ns = sorted({r["n"] for r in s["k_alpha"]})
+    cell = {(r["n"], r["alpha"]): r for r in s["k_alpha"]}
+    lines = ["k_α = 2γ/(1 − α²) per (n, α), ± its calibrated standard error (`tables/haff_fits.csv`; "
+             "theory: 0.9 for this uniform start, 1 for a Gaussian one):", "",
+             "| n | " + " | ".join(f"α = {a:g}" for a in alphas) + " |", "|---:|" + "---:|" * len(alphas)]
+    for n in ns:
+        lines.append(f"| {n:,} | " + " | ".join(_pm(cell[(n, a)]["k_alpha"], cell[(n, a)]["se"], 3) if (n, a) in cell else "" for a in alphas) + " |")
+    lines += ["", "k_α is not one number: fitted per n as k_α = a + b (1 − α²) (`tables/k_model.csv`):", "",
+              "| n | a (k as α → 1) | b | χ²/dof |", "|---:|---:|---:|---:|"]
+    lines += [f"| {r['n']:,} | {_pm(r['a'], r['a_se'])} | {_pm(r['b'], r['b_se'], 3)} | {r['chi2_per_dof']:.2g} ({r['dof']} dof) |" for r in s["k_model"]]
+    if s["growth"]:
+        parts = [f"α = {r['alpha']:g}: {r['slope']:+.4f} [{r['ci95'][0]:+.4f}, {r['ci95'][1]:+.4f}]" for r in s["growth"]]
+        text = "Does k grow with n? Slope of k_α against log₁₀ n with its 95% interval, n = " \
+               f"{s['growth'][0]['n_min']:,} … {s['growth'][0]['n_max']:,} (`tables/k_growth.csv`): " + "; ".join(parts)
+        if s["pooled_growth"]:
+            p = s["pooled_growth"]
+            text += f"; pooled over α (one slope, an intercept per α): {p['slope']:+.4f} [{p['ci95'][0]:+.4f}, {p['ci95'][1]:+.4f}]"
+        lines += ["", text + "."]
+    old = ", ".join(f"{r['n']:,}: {r['k']:.4f} ± {r['k_se']:.4f} (χ²/dof {r['chi2_per_dof']:.2g})" for r in s["k_old"])
+    vm = s["variance_model"]
     a0, a1 = s["alpha_range"]
     lines += ["", (
-        f"Fit window: ln(T0/T) of the ensemble mean from {s['window_depth'][0]:g} to {s['window_depth'][1]:g}; "
-        f"{s['ok']} of {s['points']} (n, α) points fitted from {s['runs']} runs, of which {s['collapsed_runs']} "
-        f"stopped at an inelastic collapse after the window ({s['windows_ended_by_collapse']} windows were cut short by one). "
-        f"2γ/(1 − α²) ranges over {lo:.3f} … {hi:.3f} from α = {a0:g} to {a1:g}."
+        f"Errors: one variance model per ensemble, var(2γ of one seed) ∝ (1 − α²)^{vm['c_exponent']:.2f} n^−{vm['n_exponent']:.2f} "
+        f"(χ²/dof {vm['chi2_per_dof']:.2g}; exponents fixed to their measured values: {vm['fixed']}), "
+        "calibrated against independent replicates (the calibration scene). "
+        f"Fit window: ln(T0/T) of the ensemble mean from {s['window_depth'][0]:g} to {s['window_depth'][1]:g}, ending before "
+        f"any collapse onset (engine or stalled clock); {s['ok']} of {s['points']} points fitted from {s['runs']} runs, "
+        f"{s['collapsed_runs']} of which collapsed later ({s['windows_ended_by_collapse']} windows cut short by one). "
+        f"For comparison with the paper only, its single slope k of 2γ against 1 − α² through the origin, per n, "
+        f"α = {a0:g} … {a1:g} (weights from each point's own seeds, as before): {old}."
     )]
     return "\n".join(lines)
 
 
 def plot(tables, outputs, style):
-    from ..plots.figures import haff_fit, k_vs_n, temperature
+    from ..plots.figures import haff_fit, temperature
+    from ..plots.kalpha import k_alpha_vs_n
 
     temperature(tables["curves"], tables["onsets"], None, outputs["fig2"], log=False, style=style)
     temperature(tables["curves"], tables["onsets"], tables["fits"], outputs["fig3"], log=True, style=style)
-    haff_fit(tables["fits"], tables["k"], outputs["fig4"], style=style)
-    k_vs_n(tables["k"], outputs["fig5"], style=style)
+    haff_fit(tables["fits"], tables["k_old"], outputs["fig4"], style=style)
+    k_alpha_vs_n(tables["fits"], tables["k_growth"], tables["k_old"], outputs["fig5"], style=style)

@@ -12,7 +12,7 @@ import math
 
 import pandas as pd
 
-from ..analysis.convergence import variant_row
+from ..analysis.convergence import paired_rows, variant_row
 from ..analysis.ensemble import temperature_series
 from ..output import open_run
 
@@ -28,8 +28,9 @@ def load(inputs):
     return {"variants": variants}
 
 
-def compute(data, scenes):
-    rows, curves, sizes = [], [], []
+def compute(data, scenes, references):
+    """``references``: {scene: [model, value]}, the scene's own setting, against which every variant is paired."""
+    rows, curves, sizes, paired = [], [], [], []
     for scene, model, value, runs in data["variants"]:
         spec = scenes[scene]
         row, sz = variant_row(model, value, runs, spec.get("gap_fraction", 0.1), spec.get("min_grains", 10), spec.get("kurtosis_tau", ()))
@@ -41,7 +42,19 @@ def compute(data, scenes):
         curves += [{"scene": scene, "model": model, "parameter": value, "tau": float(t), "ln_T_rel": float(m)}
                    for t, m in zip(s["tau"].values[ok], rel[ok])]
         log.info("%s %s %g: %s", scene, model, value, row)
+    for scene, (ref_model, ref_value) in references.items():
+        mine = [(m, v, runs) for sc, m, v, runs in data["variants"] if sc == scene]
+        ref = [runs for m, v, runs in mine if m == ref_model and v == float(ref_value)]
+        if not ref:
+            continue
+        spec = scenes[scene]
+        p = paired_rows(ref[0], [x for x in mine if not (x[0] == ref_model and x[1] == float(ref_value))],
+                        spec.get("gap_fraction", 0.1), spec.get("min_grains", 10), spec.get("kurtosis_tau", ()))
+        p.insert(0, "scene", scene)
+        p.insert(1, "reference", f"{ref_model} {float(ref_value):g}")
+        paired.append(p)
     return {
+        "paired": pd.concat(paired, ignore_index=True) if paired else pd.DataFrame(columns=["scene", "reference", "model", "parameter"]),
         "convergence": pd.DataFrame(rows),
         "curves": pd.DataFrame(curves),
         "sizes": pd.DataFrame(sizes, columns=["scene", "model", "parameter", "grains"]),
@@ -49,18 +62,45 @@ def compute(data, scenes):
 
 
 def summarise(tables):
-    rg = tables["convergence"]
-    return {"variants": rg[["scene", "model", "parameter", "seeds", "collapsed", "final_ln_T_rel", "final_ln_T_rel_se", "regularized_fraction"]].to_dict("records")}
+    rg, pr = tables["convergence"], tables["paired"]
+    cols = [c for c in pr.columns if c in ("scene", "reference", "model", "parameter", "pairs", "pairs_left_out") or c.startswith("delta_")]
+    return {"variants": rg[["scene", "model", "parameter", "seeds", "reached_tau_end", "collapsed", "final_ln_T_rel", "final_ln_T_rel_se", "regularized_fraction"]].to_dict("records"),
+            "paired": pr[cols].to_dict("records")}
+
+
+def _d(r, key, digits=3):
+    m, e = r.get(f"delta_{key}", math.nan), r.get(f"delta_{key}_se", math.nan)
+    if not isinstance(m, float) or not math.isfinite(m):
+        return "—"
+    return f"{m:+.{digits}f} ± {e:.{digits}f}" if math.isfinite(e) else f"{m:+.{digits}f} (one pair)"
 
 
 def render(s):
-    lines = ["Regularisation convergence (`tables/regularization_convergence.csv`): final ln(T/T0) ± se, % elastic, collapsed seeds:", ""]
+    lines = ["Regularisation, paired (`tables/regularization_paired.csv`): every variant starts from the same states as the "
+             "scene's own setting; differences seed by seed, mean ± paired se (n pairs; seeds that collapsed in either run left out):", ""]
+    for scene in dict.fromkeys(r["scene"] for r in s["paired"]):
+        cells = []
+        for r in sorted((r for r in s["paired"] if r["scene"] == scene), key=lambda r: (r["model"], r["parameter"])):
+            name = f"{'t_c' if r['model'] == 'tc' else 'δ'} = {r['parameter']:g}"
+            labels = {"final_ln_T_rel": "Δ ln T at equal τ", "ln_T_rel_equal_t": "at equal t", "cluster_fraction": "Δ cluster fraction",
+                      "clusters": "Δ clusters"}
+            keys = [k[len("delta_"):] for k in r if k.startswith("delta_") and not k.endswith("_se")]
+            parts = [f"{labels.get(k, 'Δ ' + k.replace('kurtosis_tau', 'kurtosis at τ = '))} {_d(r, k)}" for k in keys if _d(r, k) != "—"]
+            cells.append(f"{name} ({r['pairs']} pairs): " + ", ".join(parts))
+        ref = next(r["reference"] for r in s["paired"] if r["scene"] == scene)
+        lines.append(f"* {scene}, against {ref}: " + "; ".join(cells))
+    lines += ["", "Unpaired (`tables/regularization_convergence.csv`): final ln(T/T0), mean ± se over the seeds that reached τ_end, % elastic, collapsed seeds:", ""]
     variants = s["variants"]
     for scene in dict.fromkeys(r["scene"] for r in variants):
         for model in ("tc", "cutoff"):
             cells = []
             for r in sorted((r for r in variants if r["scene"] == scene and r["model"] == model), key=lambda r: r["parameter"]):
-                v = f"{r['final_ln_T_rel']:.2f} ± {r['final_ln_T_rel_se']:.2f}" if math.isfinite(r["final_ln_T_rel"]) else "—"
+                if not math.isfinite(r["final_ln_T_rel"]):
+                    v = "—"
+                elif math.isfinite(r["final_ln_T_rel_se"]):
+                    v = f"{r['final_ln_T_rel']:.2f} ± {r['final_ln_T_rel_se']:.2f} ({r['reached_tau_end']} seeds)"
+                else:
+                    v = f"{r['final_ln_T_rel']:.2f} (one seed)"
                 cells.append(f"{r['parameter']:g}: {v}, {100 * r['regularized_fraction']:.0f}%, {r['collapsed']}/{r['seeds']}")
             lines.append(f"* {scene}, {'t_c' if model == 'tc' else 'δ'}: " + "; ".join(cells))
     return "\n".join(lines)

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from ..analysis.collapse import detect_in_run
 
 
 def run_row(r):
@@ -11,15 +15,19 @@ def run_row(r):
     tau = float(r["snapshot_tau"].values[-1]) if "snapshot_tau" in r.coords else float(a["final_tau"])
     # physical time of the snapshot from the temperature record (exact at a record point)
     ln_t = float(np.interp(tau, r["tau"].values, r["ln_t"].values)) if "tau" in r.coords else float(a["final_ln_t"])
-    collapsed = bool(a["collapse_detected"])
+    # the collapse the regularisation passes: the engine's onset, or where the physical clock stalled
+    slow = detect_in_run(r) if "tau" in r.coords else {"onset_tau": None, "onset_t": None}
+    onsets = [(float(a["collapse_tau"]), float(a["collapse_ln_t"]))] if a["collapse_detected"] else []
+    if slow["onset_tau"] is not None:
+        onsets.append((slow["onset_tau"], math.log(slow["onset_t"]) if slow["onset_t"] > 0 else -math.inf))
+    collapse_tau, collapse_ln_t = min(onsets) if onsets else (np.nan, np.nan)
     return {
         "seed": int(a["seed"]), "n": int(a["n"]), "length": float(a["length"]), "alpha": float(a["alpha"]),
         "regularization": a["regularization"], "t_c": float(a["t_c"]) if a["t_c"] != "none" else np.nan,
         "delta": float(a["delta"]) if a["delta"] != "none" else np.nan,
         "regularized_fraction": float(a["regularized_fraction"]), "status": a["status"],
         "snapshot_tau": tau, "snapshot_ln_t": ln_t,
-        "collapse_tau": float(a["collapse_tau"]) if collapsed else np.nan,
-        "collapse_ln_t": float(a["collapse_ln_t"]) if collapsed else np.nan,
+        "collapse_tau": collapse_tau, "collapse_ln_t": collapse_ln_t,
     }
 
 
@@ -29,3 +37,14 @@ def regularization_note(model, t_c, delta, fraction):
     if model == "cutoff":
         return f"velocity cutoff δ = {delta:g}: {100 * fraction:.3g}% of collisions made elastic"
     return "no regularisation"
+
+
+def past_collapse_note(runs):
+    """'; t/t_collapse = ...' for a figure: how far past the collapse onset the shown state is."""
+    past = np.exp(runs["snapshot_ln_t"] - runs["collapse_ln_t"])
+    past = past[np.isfinite(past)]
+    if past.size == 0:
+        return "; no collapse detected"
+    if past.size == 1:
+        return f"; physical time {past[0]:.2f} × that of the collapse onset"
+    return f"; physical time {past.min():.2f}–{past.max():.2f} × that of the collapse onset"

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ..analysis.distributions import grain_kurtosis
 from ..analysis.physics import distribution_shape
 from ..output import open_run
 
@@ -25,6 +26,9 @@ def compute(data):
     tables, dists = [], []
     for runs in data["points"]:
         t = distribution_shape(runs)
+        k = grain_kurtosis(runs)
+        if len(k):  # the grains' own moments where recorded (histograms are clipped at their range)
+            t = t.drop(columns="kurtosis").merge(k[["tau", "kurtosis", "kurtosis_se"]], on="tau", how="left")
         tables.append(t)
         alpha = float(runs[0].attrs["alpha"])
         edges = runs[0]["c_edge"].values

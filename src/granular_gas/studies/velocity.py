@@ -6,11 +6,13 @@ tau, and one row per run (regularisation, collapse, time).
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
-from ..analysis.distributions import kurtosis_from_histogram, pooled_histograms
+from ..analysis.distributions import grain_kurtosis, pooled_histograms
 from ..output import open_run
-from .runs import regularization_note, run_row
+from ..theory import KURTOSIS_GAUSSIAN, KURTOSIS_UNIFORM
+from .runs import past_collapse_note, regularization_note, run_row
 
 
 def load(inputs):
@@ -27,22 +29,30 @@ def compute(data):
             "tau": float(tau), "seeds": int(p["seeds"].values[i]), "c": p["c"].values,
             "c_lo": edges[:-1], "c_hi": edges[1:], "density": p["density"].values[i],
         }))
-    return {"distributions": pd.concat(rows, ignore_index=True), "runs": pd.DataFrame([run_row(r) for r in runs])}
+    return {"distributions": pd.concat(rows, ignore_index=True), "moments": grain_kurtosis(runs),
+            "runs": pd.DataFrame([run_row(r) for r in runs])}
 
 
 def summarise(tables):
-    d = tables["distributions"]
-    taus, kurt = [], []
-    for tau, g in d.groupby("tau", sort=True):
-        taus.append(float(tau))
-        kurt.append(float(kurtosis_from_histogram(g["density"].values, g["c"].values, (g["c_hi"] - g["c_lo"]).values)))
-    return {"tau": taus, "kurtosis": kurt, "regularized_fraction": float(tables["runs"]["regularized_fraction"].mean())}
+    m = tables["moments"]
+    runs = tables["runs"]
+    past = np.exp(runs["snapshot_ln_t"] - runs["collapse_ln_t"])
+    return {"tau": m["tau"].tolist(), "kurtosis": m["kurtosis"].tolist(), "kurtosis_se": m["kurtosis_se"].tolist(),
+            "seeds": m["seeds"].tolist(), "regularized_fraction": float(runs["regularized_fraction"].mean()),
+            "collapse_tau": [float(x) for x in runs["collapse_tau"] if np.isfinite(x)],
+            "t_over_t_collapse": [float(x) for x in past[np.isfinite(past)]]}
 
 
 def render(s):
-    kurt = ", ".join(f"{k:.2f} (τ = {t:g})" for t, k in zip(s["tau"], s["kurtosis"]))
-    return (f"Figure 7: kurtosis ⟨c⁴⟩/⟨c²⟩² = {kurt} (uniform 1.8, Gaussian 3); "
-            f"TC made {100 * s['regularized_fraction']:.1f}% elastic.")
+    kurt = ", ".join(f"{k:.3f} ± {e:.3f} (τ = {t:g})" if np.isfinite(e) else f"{k:.3f} (τ = {t:g}, one seed)"
+                     for t, k, e in zip(s["tau"], s["kurtosis"], s["kurtosis_se"]))
+    text = (f"Figure 7: kurtosis ⟨c⁴⟩/⟨c²⟩² of the grains' velocities, mean over seeds ± se: {kurt} "
+            f"(uniform {KURTOSIS_UNIFORM:g}, Gaussian {KURTOSIS_GAUSSIAN:g}); TC made {100 * s['regularized_fraction']:.1f}% of collisions elastic")
+    if s["t_over_t_collapse"]:
+        r = s["t_over_t_collapse"]
+        text += (f"; the collapse it passes sets in at τ = {min(s['collapse_tau']):.3g} … {max(s['collapse_tau']):.3g}, "
+                 f"and the last distribution is at {min(r):.2f} … {max(r):.2f} times its physical time")
+    return text + "."
 
 
 def plot(tables, outputs, style):
@@ -51,5 +61,6 @@ def plot(tables, outputs, style):
     runs = tables["runs"]
     r = runs.iloc[0]
     note = regularization_note(r["regularization"], r["t_c"], r["delta"], float(runs["regularized_fraction"].mean()))
+    note += past_collapse_note(runs)
     velocity_distributions(tables["distributions"], r, outputs["fig7"], note, style=style)
 
