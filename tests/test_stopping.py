@@ -55,9 +55,16 @@ def test_statuses_have_messages():
 
 
 def test_paper_figure6_case_collapses_without_regularisation():
-    # n = 1000, L = 10^4, alpha = 0.9: a reference engine saw collapse near
-    # tau = 51-57; the run must stop there with a report, not freeze
-    ds = gg.simulate(n=1000, length=1e4, alpha=0.9, tau_end=200, seed=0)
+    # n = 1000, L = 10^4, alpha = 0.9, seed 0: a cluster of about 50 grains
+    # (McNamara & Young: about 37 suffice at alpha = 0.9) forms at t ~ 2107,
+    # tau ~ 51, with gaps of 1e-10..1e-13 L/n.  An engine with absolute
+    # positions stopped there (ulp(x) ~ 1e-12 L/n); with the gaps as state the
+    # cluster is followed while it takes ~10^6 collisions in dt < 1, until its
+    # velocities merge in floating point: that is the collapse it reports
+    ds = gg.simulate(n=1000, length=1e4, alpha=0.9, tau_end=20000, seed=0, record_tau=[50, 100])
     assert ds.attrs["status"] == "collapsed"
-    assert 30 < ds.attrs["collapse_tau"] < 120
-    assert ds.attrs["collapse_grains"] >= 2
+    assert ds.attrs["collapse_grains"] >= 30
+    assert 2100 < ds.attrs["collapse_t"] < 2200
+    # the cluster absorbs the collisions: tau runs on, the clock hardly moves
+    t50, t100 = ds.t.values
+    assert t100 - t50 < 1e-3 * t50

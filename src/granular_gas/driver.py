@@ -36,7 +36,14 @@ STATUS_MESSAGES = {
     "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
     "event_budget": "stopped after max_events events",
     "wall_time": "stopped at the wall-clock budget wall_time",
+    "non_finite": "stopped: a velocity, gap or event time is not finite (inf or nan; check v_max and the initial state)",
+    "queue_stuck": "stopped: internal error, the event queue found no event although some are pending (please report)",
 }
+
+# The driver calls the kernel in chunks of events sized to take about this
+# long, so that Ctrl-C (handled between calls), the wall-clock budget and
+# progress reports are never held up by more than a fraction of a second.
+CHUNK_SECONDS = 0.1
 
 
 def simulate(progress=False, **parameters):
@@ -124,10 +131,22 @@ class Run:
         vmax = float(np.max(np.abs(v))) if n else 0.0
         k0 = -math.frexp(vmax)[1] if vmax > 0 else 0
         n_slots = n if self.ring else n + 1
+        self.n_slots = n_slots
         self.rec = np.zeros((n_slots, 4))
-        self.rec[:n, E.X] = x
+        # the state is the gaps (see impl/engine.py); on a ring positions
+        # are anchored at the centre of mass, fixed in its frame
+        if self.ring:
+            self.rec[1:n, E.H] = np.diff(x)
+            self.rec[0, E.H] = x[0] + params.length - x[-1]
+            self.x_cm = float(np.mean(x))
+        elif n:
+            self.rec[0, E.H] = x[0]
+            self.rec[1:n, E.H] = np.diff(x)
+            self.rec[n, E.H] = params.length - x[-1]
+            self.rec[n, E.TL] = -np.inf  # the wall record (see impl/engine.py)
         self.rec[:n, E.V] = np.ldexp(v, k0)
         self.rec[:, E.T] = np.inf
+        self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
         self.cold = np.zeros((n, E.C_NCOL))
         self.cold[:, E.C_TCOLL] = -np.inf
         self.cold[:, E.C_ZLAST] = -np.inf
@@ -148,7 +167,8 @@ class Run:
         self.pk[E.P_COLLAPSE_RUN] = params.collapse_run
         self.pk[E.P_CHECK_PERIOD] = max(4096, 2 * n_slots)
 
-        sumv2 = float(np.dot(self.v, self.v))
+        with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
+            sumv2 = float(np.dot(self.v, self.v))
         self.ef[E.E_SUMV2] = sumv2
         self.ef[E.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
         self.ef[E.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
@@ -167,6 +187,7 @@ class Run:
         self.moments = []
         self.collapse = None
         self.status = None
+        self.t_final = None  # the exact physical end time, once t_end is reached
         self.events = 0
         self.run_seconds = 0.0
 
@@ -193,17 +214,25 @@ class Run:
             return -np.inf
         return math.log(s / self.n) - 2.0 * self.k * LN2
 
-    def physical_time(self, t_int=None):
-        """Physical time (inf beyond the float range: see ln_time)."""
+    def _absolute(self, t_int=None):
+        """Internal time since the start: origin plus the relative clock ``t_int``."""
         t = self.ef[E.E_T_NOW] if t_int is None else t_int
+        return self.ef[E.E_ORIGIN_HI] + (self.ef[E.E_ORIGIN_LO] + t)
+
+    def physical_time(self, t_int=None):
+        """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
+        if t_int is None and self.t_final is not None:
+            return self.t_final
         try:
-            return math.ldexp(t, self.k)
+            return math.ldexp(self._absolute(t_int), self.k)
         except OverflowError:
             return math.inf
 
     def ln_time(self, t_int=None):
         """Natural log of the physical time, exact at any magnitude (-inf at t = 0)."""
-        t = self.ef[E.E_T_NOW] if t_int is None else t_int
+        if t_int is None and self.t_final is not None:
+            return math.log(self.t_final) if self.t_final > 0 else -math.inf
+        t = self._absolute(t_int)
         return math.log(t) + self.k * LN2 if t > 0 else -math.inf
 
     def _reschedule(self):
@@ -219,6 +248,8 @@ class Run:
 
     def _close_epoch(self):
         """Check the energy ledger of the epoch since the last renormalisation."""
+        if not self.finite_start:
+            return self.ef[E.E_SUMV2]
         exact = float(np.dot(self.v, self.v))
         inc = self.ef[E.E_SUMV2]
         loss = self.ef[E.E_LOSS]
@@ -247,7 +278,7 @@ class Run:
             # momentum is conserved, so its round-off drift would be scaled up
             # by every renormalisation while the thermal speeds are not: remove it
             self._momentum_drift()
-            E.shift_velocities(float(np.mean(self.v)), self.ef[E.E_T_NOW], self.rec, self.n)
+            E.shift_velocities(float(np.mean(self.v)), self.ef[E.E_T_NOW], self.rec, self.pk)
             exact = float(np.dot(self.v, self.v))
             self.ef[E.E_SUMV2] = exact
         k = int(round(-0.5 * math.log2(exact / self.n)))
@@ -299,11 +330,28 @@ class Run:
             return np.zeros(self.n)
         return self.v / math.sqrt(t_int)
 
-    def _unwrapped_positions(self):
-        """Positions of the grains in index order at the current time (on a ring, not folded)."""
-        out = np.empty(self.n)
-        E.positions_at(self.ef[E.E_T_NOW], self.rec, self.n, self.p.length, self.ring, out)
-        return out
+    def _gaps(self):
+        """Every slot's gap at the current time (slot 0: the left wall or the seam), >= 0.
+
+        Round-off can leave a gap a few ulps below zero; clipping restores
+        the order the dynamics guarantees.
+        """
+        out = np.empty(self.n_slots)
+        E.gaps_at(self.ef[E.E_T_NOW], self.rec, self.pk, out)
+        return np.maximum(out, 0.0)
+
+    def _unwrapped_positions(self, gaps=None):
+        """Positions of the grains in index order at the current time (on a ring, not folded).
+
+        A cumulative sum of the gaps: from the wall at 0 (clipped to ``L``:
+        the gaps' sum can differ from ``L`` by round-off), or on a ring about
+        the centre of mass.
+        """
+        h = self._gaps() if gaps is None else gaps
+        if self.ring:
+            y = np.concatenate(([0.0], np.cumsum(h[1 : self.n])))
+            return y - np.mean(y) + self.x_cm
+        return np.minimum(np.cumsum(h[: self.n]), self.p.length)
 
     def _positions(self):
         """Positions in index order; on a ring folded into [0, L)."""
@@ -311,22 +359,24 @@ class Run:
         return np.mod(x, self.p.length) if self.ring else x
 
     def _snapshot(self):
-        xu = self._unwrapped_positions()
-        gap = np.diff(xu)
+        h = self._gaps()
+        xu = self._unwrapped_positions(h)
+        gap = h[1 : self.n]  # the state itself, not a difference of positions
         if self.ring:
-            gap = np.append(gap, xu[0] + self.p.length - xu[-1])  # across the seam
+            gap = np.append(gap, h[0])  # across the seam
         x = np.mod(xu, self.p.length) if self.ring else xu
-        return x, np.ldexp(self.v, -self.k), np.maximum(gap, 0.0)
+        return x, np.ldexp(self.v, -self.k), gap
 
     def _collapse_cluster(self, grain):
         """The contiguous grains around ``grain`` that sit at one point."""
-        xu = self._unwrapped_positions()
+        h = self._gaps()
+        xu = self._unwrapped_positions(h)
         tol = 1e-12 * self.p.length / self.n
         lo = grain
-        while lo > 0 and xu[lo] - xu[lo - 1] <= tol:
+        while lo > 0 and h[lo] <= tol:  # slot lo: the pair (lo - 1, lo)
             lo -= 1
         hi = grain
-        while hi < self.n - 1 and xu[hi + 1] - xu[hi] <= tol:
+        while hi < self.n - 1 and h[hi + 1] <= tol:
             hi += 1
         return lo, hi, float(xu[grain])
 
@@ -358,6 +408,8 @@ class Run:
 
         if p.tau_end is not None and p.t_end is None and self.n == 1 and p.tau_end > 0:
             self.status = "tau_unreachable"
+        if not self.finite_start:
+            self.status = "non_finite"
         while self.status is None:
             n_now = self.ncoll
             while next_point < len(points) and points[next_point] <= n_now:
@@ -372,19 +424,25 @@ class Run:
                 break
             target = min(points[next_point] if next_point < len(points) else n_end, n_end)
             budget = int(min(chunk, max_events - self.events))
-            t_stop = math.ldexp(t_stop_phys, -self.k) if np.isfinite(t_stop_phys) else np.inf
+            t_stop = np.inf
+            if np.isfinite(t_stop_phys):
+                # relative to the clock's origin (the kernel moves it along if it moves the origin)
+                t_stop = (math.ldexp(t_stop_phys, -self.k) - self.ef[E.E_ORIGIN_HI]) - self.ef[E.E_ORIGIN_LO]
             before = int(self.es[E.E_NCOLL] + self.es[E.E_NWALL])
             c0 = time.perf_counter()
             status = self._advance(target, budget, t_stop)
             elapsed = time.perf_counter() - c0
             self.events += int(self.es[E.E_NCOLL] + self.es[E.E_NWALL]) - before
-            if status == E.ST_BUDGET and elapsed < 0.1:
-                chunk = min(chunk * 2, 1 << 26)
+            if status == E.ST_BUDGET:
+                if elapsed < 0.5 * CHUNK_SECONDS:
+                    chunk = min(chunk * 2, 1 << 26)
+                elif elapsed > 2.0 * CHUNK_SECONDS:
+                    chunk = max(chunk // 2, 1 << 10)
             if status == E.ST_RENORM:
                 self._renormalise()
             elif status == E.ST_TIME:
-                E.sync_positions(t_stop, self.rec, self.n)
-                self.ef[E.E_T_NOW] = t_stop
+                # the kernel set the clock to t_stop: report t_end itself, not its round trip
+                self.t_final = p.t_end
                 self.status = "t_end"
             elif status == E.ST_COLLAPSE:
                 self._record_collapse()
@@ -392,6 +450,10 @@ class Run:
                     self.status = "collapsed"
             elif status == E.ST_NO_EVENTS:
                 self.status = "no_more_collisions"
+            elif status == E.ST_NONFINITE:
+                self.status = "non_finite"
+            elif status == E.ST_STUCK:
+                self.status = "queue_stuck"
             now = time.perf_counter()
             if p.wall_time is not None and now - start >= p.wall_time and self.status is None:
                 self.status = "wall_time"

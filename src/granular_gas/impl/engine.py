@@ -2,29 +2,47 @@
 
 Conventions (internal units)
 ----------------------------
-Grain ``i`` is stored lazily in the record ``rec[i] = (x, v, tl, t_event)``:
-it was at ``x`` at internal time ``tl`` and flies freely with velocity ``v``;
-``t_event`` is the next event time of slot ``i`` (below).  Only the grains of
-an event are moved.  One 32-byte record per slot keeps an event's data in one
-or two cache lines; the rarely used per-grain data (last collision time for
-the TC model, zero-time bookkeeping) live in ``cold``.  Velocities are kept near unit temperature by
+The state is kept in relative quantities, because inside a cluster the
+gaps are 1e-9..1e-12 of the mean spacing and absolute positions (up to L)
+or an absolute clock (up to ~10^4 mean free times) cannot resolve them.
+
+* Slot ``s`` holds the *gap* ``h`` of its pair (or of an end grain and its
+  wall) at the time of the pair's last update, which is the later of its two
+  grains' last events; a gap is advanced with the pair's closing speed
+  ``v_left - v_right``, so a cluster's common motion never enters it.
+  Positions are a cumulative sum of the gaps, formed only for observations.
+* The clock is relative to a moving origin: every stored time is measured
+  from ``origin = E_ORIGIN_HI + E_ORIGIN_LO`` (a two-double sum, so that the
+  physical time stays exact however often the origin moves).  The origin is
+  moved to "now" when a queue year starts (that sweep visits every stored
+  time anyway) once the clock has run for ``ORIGIN_YEARS`` years.
+
+One 32-byte record per slot, ``rec[s] = (h, v, tl, t_event)``: ``h`` the gap
+of slot ``s``, ``v`` and ``tl`` the velocity and the time of the last event of
+grain ``s`` (in the right wall's slot ``v = 0``, ``tl = -inf``: a resting wall
+that also serves as the left wall's record), ``t_event`` the next event
+time of slot ``s`` (``inf``: none).  An event reads and writes the records of
+the two grains and their outer neighbours, in one or two cache lines.  The
+rarely used per-grain data (last collision time for the TC model, zero-time
+bookkeeping) live in ``cold``.  Velocities are kept near unit temperature by
 renormalisation with an exact power of two, ``v_int = v * 2**K``, and the
-clock with it, ``t_int = t * 2**-K`` (see :func:`renormalise`); positions are
-physical.  Because scaling by a power of two is exact in IEEE arithmetic, a
-renormalised run follows bit for bit the run an infinite exponent range would
-give.
+clock with it, ``t_int = t * 2**-K`` (see :func:`renormalise`); gaps are
+physical lengths.  Because scaling by a power of two is exact in IEEE
+arithmetic, a renormalised run follows bit for bit the run an infinite
+exponent range would give.
 
 Slots: slot ``s`` in ``1..n-1`` is the pair ``(s-1, s)``.  With walls, slot 0
-is grain 0 with the wall at 0 and slot ``n`` grain ``n-1`` with the wall at
-``L``.  On a ring, slot 0 is the pair ``(n-1, 0)`` across the seam (grain 0 is
-seen at ``x[0] + L``) and there is no slot ``n``.
+is the wall at 0 and grain 0 (gap ``x[0]``), slot ``n`` grain ``n-1`` and the
+wall at ``L`` (gap ``L - x[n-1]``).  On a ring, slot 0 is the pair ``(n-1, 0)``
+across the seam (gap ``x[0] + L - x[n-1]``) and there is no slot ``n``.
 
 Round-off has defined dynamics: a pair (or a grain and its wall) that is
 approaching and already in contact or overlapping collides now (``dt = 0``);
-a receding pair is never scheduled; no time is ever earlier than now.
-Inelastic collision updates are written as ``c -/+ alpha*g/2`` around the
-pair's mean ``c``, which rounds monotonically, so a pair always recedes (or
-moves together) after its collision and cannot re-collide by round-off.
+a receding pair is never scheduled; no time is ever earlier than now.  A
+collision sets its gap to exactly zero.  Inelastic collision updates are
+written as ``c -/+ alpha*g/2`` around the pair's mean ``c``, which rounds
+monotonically, so a pair always recedes (or moves together) after its
+collision and cannot re-collide by round-off.
 """
 
 import numpy as np
@@ -34,9 +52,9 @@ from . import queue as Q
 from .prefetch import prefetch_row
 
 # columns of the slot/grain record ``rec``
-X = 0  # position at time tl
-V = 1  # velocity (internal units)
-TL = 2  # internal time of the grain's last update
+H = 0  # gap of the slot at the later of its grains' last events
+V = 1  # velocity of the grain (internal units)
+TL = 2  # internal time of the grain's last event
 T = 3  # next event time of this slot (inf: none)
 # columns of the per-grain ``cold`` record
 C_TCOLL = 0  # internal time of the last collision (TC model)
@@ -69,15 +87,17 @@ P_CHECK_PERIOD = 3  # queue occupancy check period (events + buckets)
 P_NINT = 4
 
 # float state ``ef``
-E_T_NOW = 0  # internal clock
+E_T_NOW = 0  # internal clock, relative to the origin
 E_SUMV2 = 1  # sum of v_int**2, kept incrementally
 E_LOSS = 2  # sum of v_int**2 lost in collisions since the last renormalisation
 E_WALL_LOSS = 3  # part of E_LOSS lost at the walls
 E_TC = 4  # t_c in internal time units
 E_DELTA = 5  # delta in internal velocity units
 E_R_ACC = 6  # sum over collisions of g**2 / T_int (collision-averaged <g^2>/T)
-E_COLLAPSE_T = 7  # internal time of the collapse onset
-E_NFLOAT = 8
+E_COLLAPSE_T = 7  # internal time of the collapse onset (relative to the origin)
+E_ORIGIN_HI = 8  # the clock's origin in internal units: the rounded sum ...
+E_ORIGIN_LO = 9  # ... and its rounding error (a two-double sum)
+E_NFLOAT = 10
 # integer state ``es``
 E_NCOLL = 0  # grain-grain collisions N (tau = 2N/n)
 E_NWALL = 1  # wall collisions
@@ -90,17 +110,30 @@ E_COLLAPSE_N = 7  # N at the collapse onset
 E_COLLAPSE_GRAIN = 8  # the grain whose zero-time run revealed the collapse
 E_R_COUNT = 9  # collisions counted into E_R_ACC
 E_NZERO_AFTER = 10  # zero-time collisions after the collapse onset
-E_NINT = 11
+E_SHIFTS = 11  # moves of the clock's origin
+E_NMERGE = 12  # inelastic collisions after which the pair's velocities are equal
+E_NINT = 13
 
 # status codes returned by advance()
 ST_TARGET = 0  # N reached n_target
 ST_BUDGET = 1  # this call's event budget is spent
-ST_TIME = 2  # the next event lies beyond t_stop
+ST_TIME = 2  # the next event lies beyond t_stop (the clock is set to t_stop)
 ST_COLLAPSE = 3  # a collapse was just detected (the state is consistent)
 ST_NO_EVENTS = 4  # no event will ever happen again
 ST_RENORM = 5  # the temperature fell below P_RENORM_BELOW: call renormalise()
-_ST_QUEUE = 6  # internal: the queue needs a compiled call (see queue.service)
-_ST_REFILL = 7  # internal: the queue's spill list is full (see queue.refill)
+ST_NONFINITE = 6  # a velocity, gap or event time is not finite: the run cannot go on
+ST_STUCK = 7  # the queue found no event repeatedly although some are pending (a bug)
+_ST_QUEUE = 8  # internal: the queue needs a compiled call (see queue.service)
+_ST_REFILL = 9  # internal: the queue's spill list is full (see queue.refill)
+
+# The origin moves to "now" at the first year start after the clock has run
+# this many years (of the current width) since the last move.  Then the
+# clock never exceeds a few years, so an event's time step is resolved to
+# about 2**-50 of a year (a year is about n events); moving at every year
+# would buy two bits for a sweep of the cold records every year.
+ORIGIN_YEARS = 4.0
+# Queue services in a row without an event before advance() gives up.
+IDLE_SERVICES = 4
 
 
 @jit_inline
@@ -111,82 +144,147 @@ def _u(i):
 
 
 @jit_inline
-def pair_time(t, xa, va, tla, xb, vb, tlb):
-    """Time at which grain a (left) meets grain b (right), seen from ``t``; scalars only.
+def gap_time(t, h, g):
+    """Time at which a gap ``h`` (at time ``t``) closing at speed ``g`` is used up; scalars only.
 
-    ``inf`` if they do not approach; ``t`` itself if they approach while
-    touching or (by round-off) overlapping.
+    ``inf`` if it does not close; ``t`` itself if it closes while already
+    zero or (by round-off) negative.
     """
-    g = va - vb
     if g <= 0.0:
         return np.inf
-    h = (xb + vb * (t - tlb)) - (xa + va * (t - tla))
     if h <= 0.0:
         return t
     return t + h / g
 
 
 @jit_inline
-def wall_time(t, x, v, tl, wall):
-    """Time at which a grain reaches the wall at position ``wall``; scalars only."""
-    if wall == 0.0:
-        if v >= 0.0:
-            return np.inf
-        d = x + v * (t - tl)
-        if d <= 0.0:
-            return t
-        return t + d / (-v)
-    if v <= 0.0:
-        return np.inf
-    d = wall - (x + v * (t - tl))
-    if d <= 0.0:
-        return t
-    return t + d / v
+def _left(s, last):
+    """The record of the left end of slot ``s``; its right end is record ``s``.
+
+    Slot 0's left end is the last record: grain ``n-1`` on a ring; with walls
+    the right wall's slot, whose ``v = 0`` and ``tl = -inf`` make it act as a
+    resting wall for both walls (a slot's closing speed is ``v_left -
+    v_right``, its gap was last updated at ``max(tl_left, tl_right)``).
+    """
+    return s - 1 if s > 0 else last
 
 
 @jit_inline
-def _slot_time(s, t, n, ring, length, rec):
-    """Next event time of slot ``s`` seen from ``t`` (for the cold paths)."""
-    if s == 0:
-        if ring:
-            return pair_time(t, rec[n - 1, X], rec[n - 1, V], rec[n - 1, TL], rec[0, X] + length, rec[0, V], rec[0, TL])
-        return wall_time(t, rec[0, X], rec[0, V], rec[0, TL], 0.0)
-    if s == n:
-        return wall_time(t, rec[n - 1, X], rec[n - 1, V], rec[n - 1, TL], length)
-    return pair_time(t, rec[s - 1, X], rec[s - 1, V], rec[s - 1, TL], rec[s, X], rec[s, V], rec[s, TL])
+def _slot_now(s, t, rec):
+    """``(gap, closing speed)`` of slot ``s`` at time ``t`` (for the cold paths)."""
+    lg = _left(s, rec.shape[0] - 1)
+    g = rec[lg, V] - rec[s, V]
+    if g == 0.0:
+        return rec[s, H], g  # also on a ring of one grain (its own neighbour)
+    return rec[s, H] - g * (t - max(rec[lg, TL], rec[s, TL])), g
 
 
 @jit
 def schedule_all(t, rec, pf, pk):
     """Set every slot's next event time seen from ``t`` (the queue is rebuilt after)."""
-    ring = pk[P_BOUNDARY] == RING
-    n = rec.shape[0] if ring else rec.shape[0] - 1
     for s in range(rec.shape[0]):
-        rec[s, T] = _slot_time(s, t, n, ring, pf[P_LENGTH], rec)
+        h, g = _slot_now(s, t, rec)
+        rec[s, T] = gap_time(t, h, g)
+
+
+@jit
+def gaps_at(t, rec, pk, out):
+    """Every slot's gap at internal time ``t`` into ``out`` (shape: slots)."""
+    for s in range(rec.shape[0]):
+        h, g = _slot_now(s, t, rec)
+        out[s] = h
+
+
+@jit
+def shift_origin(rec, cold, ef, es, shift_tc):
+    """Move the clock's origin to now: subtract ``t_now`` from every stored time; O(n).
+
+    Returns the shift.  The gaps do not depend on the clock.  A time in
+    ``[t_now/2, 2 t_now]`` (this year's events and last events) moves
+    exactly; older and later ones are rounded to the new, finer grid.  The
+    TC times are moved only with the TC model (``shift_tc``), the zero-time
+    records only once a zero-time event has happened.
+    """
+    d = ef[E_T_NOW]
+    if d == 0.0:
+        return 0.0
+    for s in range(rec.shape[0]):
+        rec[s, TL] -= d
+        rec[s, T] -= d  # inf stays inf
+    if shift_tc:
+        for i in range(cold.shape[0]):
+            cold[i, C_TCOLL] -= d
+    if es[E_NZERO] > 0:
+        for i in range(cold.shape[0]):
+            cold[i, C_ZLAST] -= d
+            cold[i, C_ZFIRST_T] -= d
+    ef[E_COLLAPSE_T] -= d
+    ef[E_T_NOW] = 0.0
+    # origin += d as an exact two-double sum (Knuth's two-sum)
+    hi = ef[E_ORIGIN_HI]
+    s = hi + d
+    bp = s - hi
+    err = (hi - (s - bp)) + (d - bp)
+    lo = ef[E_ORIGIN_LO] + err
+    hi2 = s + lo
+    ef[E_ORIGIN_LO] = lo - (hi2 - s)
+    ef[E_ORIGIN_HI] = hi2
+    es[E_SHIFTS] += 1
+    return d
+
+
+@jit
+def _any_nan_time(rec):
+    for s in range(rec.shape[0]):
+        if rec[s, T] != rec[s, T]:
+            return True
+    return False
 
 
 @jit
 def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_stop):
     """Process events until one of the stop conditions; return a status code.
 
-    Stops before the event that would pass ``t_stop`` (internal time), after
-    the collision that makes ``N == n_target``, after ``budget`` events, at a
-    newly detected collapse, when no event is left, or when the temperature
-    needs renormalising.  All state lives in the arrays, so a later call
-    resumes exactly where this one stopped.
+    Stops before the event that would pass ``t_stop`` (internal time relative
+    to the origin at the call), after the collision that makes
+    ``N == n_target``, after ``budget`` events, at a newly detected collapse,
+    when no event is left, when the temperature needs renormalising, or at a
+    non-finite state.  Every loop inside is bounded: the event loop by the
+    budget, the bucket scan by the year, and the queue services (which
+    guarantee an event after a rebuild) by ``IDLE_SERVICES`` in a row
+    without an event.  All state lives in the arrays, so a later call resumes
+    exactly where this one stopped.
     """
     done = 0
+    idle = 0
+    shift_tc = pk[P_REG] == REG_TC
     while True:
         before = es[E_NCOLL] + es[E_NWALL]
         status = _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget - done, t_stop)
-        done += es[E_NCOLL] + es[E_NWALL] - before
-        if status == _ST_QUEUE:
-            if not Q.service(ef[E_T_NOW], pk[P_CHECK_PERIOD], rec, rows, spill, qs, qf):
-                return ST_NO_EVENTS
-        elif status == _ST_REFILL:
-            Q.refill(rec, rows, spill, qs, qf)
-        else:
+        step = es[E_NCOLL] + es[E_NWALL] - before
+        done += step
+        idle = 0 if step > 0 else idle + 1
+        if not (ef[E_SUMV2] - ef[E_SUMV2] == 0.0):
+            # a velocity is inf or nan (every one enters the sum): nan times
+            # would never come due, so stop rather than run on without them
+            return ST_NONFINITE
+        if status != _ST_QUEUE and status != _ST_REFILL:
             return status
+        if idle > IDLE_SERVICES:
+            # with finite times a rebuilt queue always yields an event
+            return ST_NONFINITE if _any_nan_time(rec) else ST_STUCK
+        if status == _ST_REFILL:
+            Q.refill(rec, rows, spill, qs, qf)
+            continue
+        code = Q.service(ef[E_T_NOW], pk[P_CHECK_PERIOD], rec, rows, spill, qs, qf)
+        if code == Q.SV_NONE:
+            return ST_NONFINITE if _any_nan_time(rec) else ST_NO_EVENTS
+        if code == Q.SV_YEAR:
+            if ef[E_T_NOW] >= ORIGIN_YEARS * rows.shape[0] * qf[Q.QF_WIDTH]:
+                t_stop -= shift_origin(rec, cold, ef, es, shift_tc)
+                Q.restart_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
+            else:
+                Q.new_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
 
 
 @jit
@@ -207,11 +305,11 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     check_period = pk[P_CHECK_PERIOD]
     alpha = pf[P_ALPHA]
     wall_alpha = pf[P_WALL_ALPHA]
-    length = pf[P_LENGTH]
     loss_coef = 0.5 * (1.0 - alpha * alpha)
     wall_loss_coef = 1.0 - wall_alpha * wall_alpha
     renorm_below = pf[P_RENORM_BELOW] * n
     mask = rows.shape[0] - 1
+    last = rec.shape[0] - 1  # the left grain of slot 0: the seam's, or the wall record
     spill_cap = spill.shape[0]
     prefetch = rec.shape[0] > Q.PREFETCH_ABOVE_SLOTS
 
@@ -306,6 +404,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             break
         t = rec[_u(s), T]
         if t > t_stop:
+            t_now = max(t_now, t_stop)
             status = ST_TIME
             break
         ev_since += 1
@@ -314,12 +413,46 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
 
         # -- the event
         if (not ring) and (s == 0 or s == n):
-            # an end grain hits its wall
+            # an end grain hits its wall; its other slot is the neighbour
+            # pair (or, for a single grain, the other wall)
             a = 0 if s == 0 else n - 1
             b = a
             vi = rec[_u(a), V]
             tl_a = rec[_u(a), TL]
             tl_b = tl_a
+            n_upd = 2
+            u1 = 1 if s == 0 else n - 1
+            u2 = u1
+        else:
+            if s == 0:
+                a = n - 1  # across the seam
+                b = 0
+            else:
+                a = s - 1
+                b = s
+            va = rec[_u(a), V]
+            vb = rec[_u(b), V]
+            tl_a = rec[_u(a), TL]
+            tl_b = rec[_u(b), TL]
+            g = va - vb
+            n_upd = 3
+            u1 = a  # the pair (a-1, a)
+            u2 = b + 1  # the pair (b, b+1)
+            if ring and u2 == n:
+                u2 = 0
+
+        # -- the outer gaps move on to t with the old velocities (the pair's
+        # own gap is used up: zero); with two grains on a ring both outer
+        # slots are one and the same
+        # (the walls are the record ``last`` of zero velocity, see _left)
+        l1 = u1 - 1 if u1 > 0 else last
+        rec[_u(u1), H] -= (rec[_u(l1), V] - rec[_u(u1), V]) * (t - max(rec[_u(l1), TL], rec[_u(u1), TL]))
+        if u2 != u1:
+            l2 = u2 - 1 if u2 > 0 else last
+            rec[_u(u2), H] -= (rec[_u(l2), V] - rec[_u(u2), V]) * (t - max(rec[_u(l2), TL], rec[_u(u2), TL]))
+        rec[_u(s), H] = 0.0
+
+        if n_upd == 2:
             elastic = False
             if reg == REG_TC:
                 elastic = t - cold[_u(a), C_TCOLL] < tc_int
@@ -330,7 +463,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 elastic = abs(vi) < delta_int
                 if elastic:
                     ncut += 1
-            rec[_u(a), X] = 0.0 if s == 0 else length
             rec[_u(a), TL] = t
             nv = -vi if elastic else -wall_alpha * vi
             rec[_u(a), V] = nv
@@ -340,26 +472,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 wall_loss += dl
             sumv2 += nv * nv - vi * vi
             nwall += 1
-            n_upd = 2
-            u1 = 1 if s == 0 else n - 1
-            u2 = u1
         else:
-            if s == 0:
-                a = n - 1
-                b = 0
-                shift = length
-            else:
-                a = s - 1
-                b = s
-                shift = 0.0
-            va = rec[_u(a), V]
-            vb = rec[_u(b), V]
-            tl_a = rec[_u(a), TL]
-            tl_b = rec[_u(b), TL]
-            g = va - vb
-            xc = 0.5 * ((rec[_u(a), X] + va * (t - tl_a)) + (rec[_u(b), X] + shift + vb * (t - tl_b)))
-            rec[_u(a), X] = xc
-            rec[_u(b), X] = xc - shift
             rec[_u(a), TL] = t
             rec[_u(b), TL] = t
             elastic = False
@@ -379,24 +492,21 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 rec[_u(b), V] = va
             else:
                 c = 0.5 * (va + vb)
-                h = 0.5 * alpha * g
-                nva = c - h
-                nvb = c + h
+                hh = 0.5 * alpha * g
+                nva = c - hh
+                nvb = c + hh
                 rec[_u(a), V] = nva
                 rec[_u(b), V] = nvb
                 # the relative speed fell below the resolution of the pair's
                 # velocities: in floating point the two grains now move as one
                 merged = nva == nvb
+                if merged:
+                    es[E_NMERGE] += 1
                 sumv2 += (nva * nva + nvb * nvb) - (va * va + vb * vb)
                 loss += loss_coef * g * g
             r_acc += g * g * n / sumv2
             r_count += 1
             ncoll += 1
-            n_upd = 3
-            u1 = a  # the pair (a-1, a)
-            u2 = b + 1  # the pair (b, b+1)
-            if ring and u2 == n:
-                u2 = 0
 
         # -- reschedule: the event's own slot has no event now (the grains
         # recede), its neighbouring slots get new times
@@ -407,15 +517,9 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 tn = np.inf
             else:
                 u = u1 if k == 1 else u2
-                if u == 0:
-                    if ring:
-                        tn = pair_time(t, rec[_u(n - 1), X], rec[_u(n - 1), V], rec[_u(n - 1), TL], rec[0, X] + length, rec[0, V], rec[0, TL])
-                    else:
-                        tn = wall_time(t, rec[0, X], rec[0, V], rec[0, TL], 0.0)
-                elif u == n:
-                    tn = wall_time(t, rec[_u(n - 1), X], rec[_u(n - 1), V], rec[_u(n - 1), TL], length)
-                else:
-                    tn = pair_time(t, rec[_u(u - 1), X], rec[_u(u - 1), V], rec[_u(u - 1), TL], rec[_u(u), X], rec[_u(u), V], rec[_u(u), TL])
+                lu = u - 1 if u > 0 else last
+                # one of the slot's grains was just updated: its gap is at t
+                tn = gap_time(t, rec[_u(u), H], rec[_u(lu), V] - rec[_u(u), V])
             old = rec[_u(u), T]
             if tn == old:
                 continue
@@ -511,45 +615,27 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
 
 
 @jit
-def positions_at(t, rec, n, length, ring, out):
-    """Positions of the ``n`` grains at internal time ``t``, ordered.
+def shift_velocities(u, t, rec, pk):
+    """Subtract ``u`` from every velocity, keeping every gap at time ``t``.
 
-    Round-off can leave neighbours overlapping by a few ulps; the running
-    maximum restores the order the dynamics guarantees (and, with walls,
-    clips to ``[0, L]``).  On a ring positions are unwrapped; callers fold
-    them into ``[0, L)``.
+    Closing speeds do not change in exact arithmetic; their round-off
+    change is taken out of the gaps, which stay anchored at their last
+    update, so the last-event times (and with them the zero-time
+    bookkeeping) stay as they are.
     """
-    prev = -np.inf
+    ring = pk[P_BOUNDARY] == RING
+    n = rec.shape[0] if ring else rec.shape[0] - 1
+    last = rec.shape[0] - 1
+    for s in range(rec.shape[0]):
+        lg = _left(s, last)
+        vl = rec[lg, V]
+        vr = rec[s, V]
+        vl2 = vl - u if lg < n else vl  # the wall record does not move
+        vr2 = vr - u if s < n else vr
+        dg = (vl2 - vr2) - (vl - vr)
+        if dg != 0.0:
+            rec[s, H] += dg * (t - max(rec[lg, TL], rec[s, TL]))
     for i in range(n):
-        xi = rec[i, X] + rec[i, V] * (t - rec[i, TL])
-        if xi < prev:
-            xi = prev
-        if not ring:
-            if xi < 0.0:
-                xi = 0.0
-            elif xi > length:
-                xi = length
-        out[i] = xi
-        prev = xi
-
-
-@jit
-def sync_positions(t, rec, n):
-    """Move every grain to internal time ``t`` (so that ``tl == t``)."""
-    for i in range(n):
-        rec[i, X] = rec[i, X] + rec[i, V] * (t - rec[i, TL])
-        rec[i, TL] = t
-
-
-@jit
-def shift_velocities(u, t, rec, n):
-    """Subtract ``u`` from every velocity, keeping each position at time ``t``.
-
-    ``x`` is re-anchored instead of moving the grains, so the last-event
-    times (and with them the zero-time bookkeeping) stay as they are.
-    """
-    for i in range(n):
-        rec[i, X] = rec[i, X] + u * (t - rec[i, TL])
         rec[i, V] = rec[i, V] - u
 
 
@@ -557,8 +643,9 @@ def shift_velocities(u, t, rec, n):
 def renormalise(k, rec, cold, qf, ef, es):
     """Scale velocities by ``2**k`` and the clock by ``2**-k``; exact, O(n).
 
-    Every stored time, the bucket width and the regularisation parameters
-    are scaled with it, so bucket indices and all comparisons are unchanged.
+    Every stored time (and the origin), the bucket width and the
+    regularisation parameters are scaled with it, so bucket indices and all
+    comparisons are unchanged.  Gaps are lengths: unchanged.
     """
     up = 2.0**k
     down = 2.0**-k
@@ -571,6 +658,8 @@ def renormalise(k, rec, cold, qf, ef, es):
         cold[i, C_ZLAST] *= down
         cold[i, C_ZFIRST_T] *= down
     ef[E_T_NOW] *= down
+    ef[E_ORIGIN_HI] *= down
+    ef[E_ORIGIN_LO] *= down
     ef[E_TC] *= down
     ef[E_DELTA] *= up
     ef[E_SUMV2] *= up * up

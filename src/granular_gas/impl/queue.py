@@ -15,7 +15,9 @@ Layout, chosen for cache lines rather than pointers:
 * a full row spills into one shared list, scanned only while non-empty;
 * events beyond the year are not stored at all: when a year ends, one sweep
   over the slot times (O(slots), once per about ``slots`` events) brings in
-  the next year's events.
+  the next year's events.  The engine may move the clock's origin to "now"
+  at that point (it then restarts the year from bucket 0, see
+  :func:`restart_year`): times are relative, bucket indices small.
 
 With a few events per bucket, a push, a pop and a reschedule are O(1) on
 average and touch one or two random cache lines (Brown, Commun. ACM 31, 1220
@@ -52,6 +54,10 @@ Q_NINT = 9
 QF_WIDTH = 0
 QF_INV_WIDTH = 1
 QF_NFLOAT = 2
+# results of service()
+SV_NONE = 0  # no event is pending at all
+SV_OK = 1  # the event loop can go on
+SV_YEAR = 2  # the year is over: the caller starts the next (new_year or restart_year)
 
 # Re-tune the width when a bucket holds on average more than OCC_HIGH or
 # fewer than OCC_LOW events; aim for OCC_TARGET.  The check period is a
@@ -175,7 +181,21 @@ def rebuild(t_now, rec, rows, spill, qs, qf):
 
 
 @jit
-def _new_year(t_now, rec, rows, spill, qs, qf):
+def restart_year(t_now, rec, rows, spill, qs, qf):
+    """Start a year at the bucket of ``t_now`` after every stored time has moved.
+
+    The engine calls it after moving the clock's origin: all bucket indices
+    change, so the year is refilled from the slot times; O(slots + buckets).
+    """
+    qs[Q_YEARS] += 1
+    qs[Q_CUR] = np.int64(np.floor(t_now * qf[QF_INV_WIDTH]))
+    refill(rec, rows, spill, qs, qf)
+    if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
+        rebuild(t_now, rec, rows, spill, qs, qf)
+
+
+@jit
+def new_year(t_now, rec, rows, spill, qs, qf):
     """Start the next year: sweep the slot times for its events."""
     qs[Q_YEARS] += 1
     m = rows.shape[0]
@@ -223,15 +243,16 @@ def _retune(t_now, rec, rows, spill, qs, qf):
 
 @jit
 def service(t_now, check_period, rec, rows, spill, qs, qf):
-    """The rare queue work the event loop leaves: re-tune, or start a new year.
+    """The rare queue work the event loop leaves: re-tune, or tell that a year is over.
 
-    Returns False if no event is pending at all.
+    Returns ``SV_NONE`` if no event is pending at all, ``SV_YEAR`` if the
+    caller must start the next year, else ``SV_OK``.
     """
     if qs[Q_EV_SINCE] + qs[Q_BK_SINCE] >= check_period:
         _retune(t_now, rec, rows, spill, qs, qf)
-        return qs[Q_NFINITE] > 0
+        return SV_OK if qs[Q_NFINITE] > 0 else SV_NONE
     if qs[Q_NFINITE] == 0:
-        return False
+        return SV_NONE
     if qs[Q_CUR] >= qs[Q_YEAR_END] or qs[Q_NENTRIES] == 0:
-        _new_year(t_now, rec, rows, spill, qs, qf)
-    return True
+        return SV_YEAR
+    return SV_OK
