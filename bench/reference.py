@@ -52,8 +52,12 @@ def paper_numpy(x, v, length, alpha, max_events):
     return coll, walls, float(np.dot(v, v))
 
 
-def heapq_python(x, v, length, alpha, max_events):
-    """Run ``max_events`` events; return (collisions, wall hits, sum v^2)."""
+def heapq_python(x, v, length, alpha, max_events, state=False):
+    """Run ``max_events`` events; return (collisions, wall hits, sum v^2).
+
+    With ``state=True`` also the positions and velocities at the time of the
+    last event (absolute positions, as a plain engine keeps them).
+    """
     x = [float(u) for u in x]
     v = [float(u) for u in v]
     n = len(x)
@@ -88,6 +92,7 @@ def heapq_python(x, v, length, alpha, max_events):
     for s in range(n + 1):
         schedule(s, 0.0)
     coll = walls = events = 0
+    t = 0.0
     while heap and events < max_events:
         t, s, ver = heapq.heappop(heap)
         if ver != version[s]:
@@ -112,4 +117,7 @@ def heapq_python(x, v, length, alpha, max_events):
             coll += 1
             for u in (s - 1, s, s + 1):
                 schedule(u, t)
+    if state:
+        xs = [x[i] + v[i] * (t - tl[i]) for i in range(n)]
+        return coll, walls, sum(u * u for u in v), np.array(xs), np.array(v)
     return coll, walls, sum(u * u for u in v)

@@ -248,7 +248,7 @@ class Run:
 
     def _close_epoch(self):
         """Check the energy ledger of the epoch since the last renormalisation."""
-        if not self.finite_start:
+        if not self.finite_start or self.status == "non_finite":
             return self.ef[E.E_SUMV2]
         exact = float(np.dot(self.v, self.v))
         inc = self.ef[E.E_SUMV2]

@@ -285,6 +285,8 @@ def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 Q.restart_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
             else:
                 Q.new_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
+            if qs[Q.Q_NNAN] > 0:
+                return ST_NONFINITE  # the year's sweep met a nan time
 
 
 @jit

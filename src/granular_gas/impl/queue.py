@@ -49,7 +49,8 @@ Q_EV_SINCE = 5  # pops since the last occupancy check
 Q_BK_SINCE = 6  # buckets stepped over since the last occupancy check
 Q_REBUILDS = 7  # width re-tunes and rebuilds
 Q_YEARS = 8  # years ended
-Q_NINT = 9
+Q_NNAN = 9  # slots whose time was nan at the last sweep (a non-finite state)
+Q_NINT = 10
 # float64 state array ``qf``
 QF_WIDTH = 0
 QF_INV_WIDTH = 1
@@ -126,15 +127,20 @@ def refill(rec, rows, spill, qs, qf):
     qs[Q_YEAR_END] = cur + m
     inv_w = qf[QF_INV_WIDTH]
     nfinite = 0
+    nnan = 0
     for s in range(rec.shape[0]):
         t = rec[s, T]
         if t == np.inf:
+            continue
+        if t != t:
+            nnan += 1  # never due: the engine stops on it
             continue
         nfinite += 1
         fb = bucket(t, cur, inv_w)
         if fb < cur + m:
             _push(s, np.int64(fb), rows, spill, qs)
     qs[Q_NFINITE] = nfinite
+    qs[Q_NNAN] = nnan
 
 
 @jit
@@ -204,9 +210,13 @@ def new_year(t_now, rec, rows, spill, qs, qf):
     new_end = cur + m
     qs[Q_YEAR_END] = new_end
     inv_w = qf[QF_INV_WIDTH]
+    nnan = 0
     for s in range(rec.shape[0]):
         t = rec[s, T]
         if t == np.inf:
+            continue
+        if t != t:
+            nnan += 1
             continue
         fb = bucket(t, cur, inv_w)
         if old_end <= fb < new_end:
@@ -214,6 +224,7 @@ def new_year(t_now, rec, rows, spill, qs, qf):
                 refill(rec, rows, spill, qs, qf)
                 return
             _push(s, np.int64(fb), rows, spill, qs)
+    qs[Q_NNAN] = nnan
     if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
         # every pending event lies beyond the new year as well: rather than
         # stepping over (possibly very many) empty years, re-tune the width
