@@ -423,8 +423,14 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             tl_a = rec[_u(a), TL]
             tl_b = tl_a
             n_upd = 2
+            # the walls are the record ``last`` of zero velocity (see _left)
             u1 = 1 if s == 0 else n - 1
             u2 = u1
+            lu1 = u1 - 1 if u1 > 0 else last
+            lu2 = lu1
+            # the gap on the grain's other side moves on to t with the old
+            # velocity; the wall's own gap is used up
+            rec[_u(u1), H] -= (rec[_u(lu1), V] - rec[_u(u1), V]) * (t - max(rec[_u(lu1), TL], rec[_u(u1), TL]))
         else:
             if s == 0:
                 a = n - 1  # across the seam
@@ -439,20 +445,24 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             g = va - vb
             n_upd = 3
             u1 = a  # the pair (a-1, a)
-            u2 = b + 1  # the pair (b, b+1)
+            u2 = b + 1  # the pair (b, b+1); with walls u2 = n is the wall record
             if ring and u2 == n:
                 u2 = 0
-
-        # -- the outer gaps move on to t with the old velocities (the pair's
-        # own gap is used up: zero); with two grains on a ring both outer
-        # slots are one and the same
-        # (the walls are the record ``last`` of zero velocity, see _left)
-        l1 = u1 - 1 if u1 > 0 else last
-        rec[_u(u1), H] -= (rec[_u(l1), V] - rec[_u(u1), V]) * (t - max(rec[_u(l1), TL], rec[_u(u1), TL]))
-        if u2 != u1:
-            l2 = u2 - 1 if u2 > 0 else last
-            rec[_u(u2), H] -= (rec[_u(l2), V] - rec[_u(u2), V]) * (t - max(rec[_u(l2), TL], rec[_u(u2), TL]))
-        rec[_u(s), H] = 0.0
+            lu1 = a - 1 if a > 0 else last
+            lu2 = b
+            # the outer gaps move on to t with the old velocities (all loads
+            # first: the stores may alias them); with two grains on a ring
+            # both outer slots are one and the same
+            v1 = rec[_u(lu1), V]
+            t1 = rec[_u(lu1), TL]
+            v2 = rec[_u(u2), V]
+            t2 = rec[_u(u2), TL]
+            h1 = rec[_u(u1), H] - (v1 - va) * (t - max(t1, tl_a))
+            h2 = rec[_u(u2), H] - (vb - v2) * (t - max(tl_b, t2))
+            rec[_u(u1), H] = h1
+            if u2 != u1:
+                rec[_u(u2), H] = h2
+        rec[_u(s), H] = 0.0  # the event's own gap is used up
 
         if n_upd == 2:
             elastic = False
@@ -519,7 +529,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 tn = np.inf
             else:
                 u = u1 if k == 1 else u2
-                lu = u - 1 if u > 0 else last
+                lu = lu1 if k == 1 else lu2
                 # one of the slot's grains was just updated: its gap is at t
                 tn = gap_time(t, rec[_u(u), H], rec[_u(lu), V] - rec[_u(u), V])
             old = rec[_u(u), T]
