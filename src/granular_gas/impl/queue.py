@@ -15,7 +15,9 @@ Layout, chosen for cache lines rather than pointers:
 * a full row spills into one shared list, scanned only while non-empty;
 * events beyond the year are not stored at all: when a year ends, one sweep
   over the slot times (O(slots), once per about ``slots`` events) brings in
-  the next year's events.
+  the next year's events.  The engine may move the clock's origin to "now"
+  at that point (it then restarts the year from bucket 0, see
+  :func:`restart_year`): times are relative, bucket indices small.
 
 With a few events per bucket, a push, a pop and a reschedule are O(1) on
 average and touch one or two random cache lines (Brown, Commun. ACM 31, 1220
@@ -47,11 +49,16 @@ Q_EV_SINCE = 5  # pops since the last occupancy check
 Q_BK_SINCE = 6  # buckets stepped over since the last occupancy check
 Q_REBUILDS = 7  # width re-tunes and rebuilds
 Q_YEARS = 8  # years ended
-Q_NINT = 9
+Q_NNAN = 9  # slots whose time was nan at the last sweep (a non-finite state)
+Q_NINT = 10
 # float64 state array ``qf``
 QF_WIDTH = 0
 QF_INV_WIDTH = 1
 QF_NFLOAT = 2
+# results of service()
+SV_NONE = 0  # no event is pending at all
+SV_OK = 1  # the event loop can go on
+SV_YEAR = 2  # the year is over: the caller starts the next (new_year or restart_year)
 
 # Re-tune the width when a bucket holds on average more than OCC_HIGH or
 # fewer than OCC_LOW events; aim for OCC_TARGET.  The check period is a
@@ -120,15 +127,20 @@ def refill(rec, rows, spill, qs, qf):
     qs[Q_YEAR_END] = cur + m
     inv_w = qf[QF_INV_WIDTH]
     nfinite = 0
+    nnan = 0
     for s in range(rec.shape[0]):
         t = rec[s, T]
         if t == np.inf:
+            continue
+        if t != t:
+            nnan += 1  # never due: the engine stops on it
             continue
         nfinite += 1
         fb = bucket(t, cur, inv_w)
         if fb < cur + m:
             _push(s, np.int64(fb), rows, spill, qs)
     qs[Q_NFINITE] = nfinite
+    qs[Q_NNAN] = nnan
 
 
 @jit
@@ -175,7 +187,21 @@ def rebuild(t_now, rec, rows, spill, qs, qf):
 
 
 @jit
-def _new_year(t_now, rec, rows, spill, qs, qf):
+def restart_year(t_now, rec, rows, spill, qs, qf):
+    """Start a year at the bucket of ``t_now`` after every stored time has moved.
+
+    The engine calls it after moving the clock's origin: all bucket indices
+    change, so the year is refilled from the slot times; O(slots + buckets).
+    """
+    qs[Q_YEARS] += 1
+    qs[Q_CUR] = np.int64(np.floor(t_now * qf[QF_INV_WIDTH]))
+    refill(rec, rows, spill, qs, qf)
+    if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
+        rebuild(t_now, rec, rows, spill, qs, qf)
+
+
+@jit
+def new_year(t_now, rec, rows, spill, qs, qf):
     """Start the next year: sweep the slot times for its events."""
     qs[Q_YEARS] += 1
     m = rows.shape[0]
@@ -184,9 +210,13 @@ def _new_year(t_now, rec, rows, spill, qs, qf):
     new_end = cur + m
     qs[Q_YEAR_END] = new_end
     inv_w = qf[QF_INV_WIDTH]
+    nnan = 0
     for s in range(rec.shape[0]):
         t = rec[s, T]
         if t == np.inf:
+            continue
+        if t != t:
+            nnan += 1
             continue
         fb = bucket(t, cur, inv_w)
         if old_end <= fb < new_end:
@@ -194,6 +224,7 @@ def _new_year(t_now, rec, rows, spill, qs, qf):
                 refill(rec, rows, spill, qs, qf)
                 return
             _push(s, np.int64(fb), rows, spill, qs)
+    qs[Q_NNAN] = nnan
     if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
         # every pending event lies beyond the new year as well: rather than
         # stepping over (possibly very many) empty years, re-tune the width
@@ -223,15 +254,16 @@ def _retune(t_now, rec, rows, spill, qs, qf):
 
 @jit
 def service(t_now, check_period, rec, rows, spill, qs, qf):
-    """The rare queue work the event loop leaves: re-tune, or start a new year.
+    """The rare queue work the event loop leaves: re-tune, or tell that a year is over.
 
-    Returns False if no event is pending at all.
+    Returns ``SV_NONE`` if no event is pending at all, ``SV_YEAR`` if the
+    caller must start the next year, else ``SV_OK``.
     """
     if qs[Q_EV_SINCE] + qs[Q_BK_SINCE] >= check_period:
         _retune(t_now, rec, rows, spill, qs, qf)
-        return qs[Q_NFINITE] > 0
+        return SV_OK if qs[Q_NFINITE] > 0 else SV_NONE
     if qs[Q_NFINITE] == 0:
-        return False
+        return SV_NONE
     if qs[Q_CUR] >= qs[Q_YEAR_END] or qs[Q_NENTRIES] == 0:
-        _new_year(t_now, rec, rows, spill, qs, qf)
-    return True
+        return SV_YEAR
+    return SV_OK
