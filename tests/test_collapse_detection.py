@@ -143,6 +143,8 @@ def test_haff_slow_collapse_flagged(seed):
     assert res["detected"]
     assert abs(res["onset_tau"] - stop) <= 5.0
     assert res["max_ratio"] > 1e3
+    # and the run itself says so in its attributes
+    assert ds.attrs["slow_collapse_detected"] == 1 and ds.attrs["slow_collapse_tau"] == res["onset_tau"]
 
 
 def test_velocity_case_with_tc_flagged():
@@ -163,6 +165,7 @@ def test_healthy_runs_not_flagged(alpha, tau_end, boundary):
     res = detect_in_run(ds)
     assert not res["detected"]
     assert res["max_ratio"] < 1.3
+    assert ds.attrs["slow_collapse_detected"] == 0 and "slow_collapse_tau" not in ds.attrs
 
 
 @pytest.mark.parametrize("init", ["uniform", "gaussian"])

@@ -207,6 +207,15 @@ def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):
     (root / "studies" / "runs.py").write_text((root / "studies" / "runs.py").read_text() + "\n# a change\n")
     changed = {k for k, v in digests().items() if v != before[k]}
     assert ("velocity", "compute") in changed and ("haff", "compute") not in changed
+    # a study imported by another for its compute brings its compute part only, not its plotting
+    before = {s: gs.digest(s, "compute") for s in ("cost", "calibration")}
+    (root / "plots" / "figures.py").write_text((root / "plots" / "figures.py").read_text() + "\n# a change\n")
+    gs.digest.cache_clear()
+    assert {s: gs.digest(s, "compute") for s in ("cost", "calibration")} == before
+    path = root / "studies" / "haff.py"
+    path.write_text(path.read_text().replace("def render(s):", "def render(s):  # a change"))
+    gs.digest.cache_clear()
+    assert {s: gs.digest(s, "compute") for s in ("cost", "calibration")} == before
     gs.digest.cache_clear()
 
 

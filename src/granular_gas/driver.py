@@ -496,6 +496,17 @@ class Run:
 
     # -- the result ------------------------------------------------------
     def _dataset(self):
+        from .analysis.collapse import detect_in_run
         from .output import describe
 
-        return describe(self)
+        ds = describe(self)
+        # a collapse in progress that the engine passes as healthy: the physical
+        # clock stalls while tau runs (analysis.collapse); judged on the record
+        if "tau" in ds.coords and ds.sizes["tau"] >= 2:
+            slow = detect_in_run(ds)
+            ds.attrs["slow_collapse_detected"] = int(slow["detected"])
+            ds.attrs["slow_collapse_criterion"] = slow["criterion"]
+            if slow["detected"]:
+                ds.attrs["slow_collapse_tau"] = slow["onset_tau"]
+                ds.attrs["slow_collapse_t"] = slow["onset_t"]
+        return ds

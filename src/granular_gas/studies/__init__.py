@@ -76,7 +76,10 @@ def _closure(relative, text):
         if path in seen or path.startswith(ENGINE_SOURCES):
             continue
         seen.add(path)
-        todo += _imports(path, (ROOT / path).read_text())
+        stem = pathlib.PurePosixPath(path).stem
+        # another study imported for its compute brings only its compute part
+        text = _study_source(stem, "compute") if path.startswith("studies/") and stem in STUDIES else (ROOT / path).read_text()
+        todo += _imports(path, text)
     return sorted(seen)
 
 
@@ -111,5 +114,10 @@ def digest(name, step):
         files.update(_closure(f"studies/{name}.py", source))
     h = hashlib.sha256(source.encode())
     for path in sorted(files):
-        h.update(path.encode() + b"\0" + (ROOT / path).read_bytes() + b"\0")
+        stem = pathlib.PurePosixPath(path).stem
+        if path.startswith("studies/") and stem in STUDIES:  # another study: its compute part only
+            content = _study_source(stem, "compute").encode()
+        else:
+            content = (ROOT / path).read_bytes()
+        h.update(path.encode() + b"\0" + content + b"\0")
     return h.hexdigest()[:16]
