@@ -18,7 +18,8 @@ import pandas as pd
 
 import granular_gas as gg
 from granular_gas.analysis.collapse import detect_in_run
-from granular_gas.analysis.errors import calibration_table, estimator_numbers, fit_variance_model, point_table
+from granular_gas.analysis.calibration import calibration_table, estimator_numbers
+from granular_gas.analysis.errors import fit_variance_model, point_table
 
 
 def ensemble(replicate, ns, alphas, seeds, haff_times, points, init, base, shared=False):

@@ -16,7 +16,11 @@ import pytest
 import xarray as xr
 
 import granular_gas as gg
+from granular_gas.analysis import calibration as C
 from granular_gas.analysis import errors as E
+from granular_gas.analysis import kfits as K
+from granular_gas.analysis import moments as M
+from granular_gas.analysis import stats as St
 from granular_gas.analysis.haff import fit_point, k_table
 
 A_TRUE = 2.0
@@ -43,13 +47,13 @@ def synthetic_ensemble(rng, ns=(300, 1000, 3000), alphas=(0.7, 0.8, 0.9, 0.95), 
 
 def test_special_functions():
     euler = 0.5772156649015329
-    assert E._digamma(1.0) == pytest.approx(-euler, abs=1e-12)
-    assert E._digamma(0.5) == pytest.approx(-euler - 2 * math.log(2), abs=1e-12)
-    assert E._trigamma(1.0) == pytest.approx(math.pi**2 / 6, abs=1e-12)
-    assert E._trigamma(0.5) == pytest.approx(math.pi**2 / 2, abs=1e-12)
-    assert E.chi2_quantile95(1) == pytest.approx(3.8415, abs=1e-4)
-    assert E.chi2_quantile95(4) == pytest.approx(9.4877, rel=5e-3)
-    assert E.chi2_quantile95(30) == pytest.approx(43.773, rel=5e-3)
+    assert St._digamma(1.0) == pytest.approx(-euler, abs=1e-12)
+    assert St._digamma(0.5) == pytest.approx(-euler - 2 * math.log(2), abs=1e-12)
+    assert St._trigamma(1.0) == pytest.approx(math.pi**2 / 6, abs=1e-12)
+    assert St._trigamma(0.5) == pytest.approx(math.pi**2 / 2, abs=1e-12)
+    assert St.chi2_quantile95(1) == pytest.approx(3.8415, abs=1e-4)
+    assert St.chi2_quantile95(4) == pytest.approx(9.4877, rel=5e-3)
+    assert St.chi2_quantile95(30) == pytest.approx(43.773, rel=5e-3)
 
 
 def test_log_variance_bias_and_spread():
@@ -57,8 +61,8 @@ def test_log_variance_bias_and_spread():
     rng = np.random.default_rng(3)
     s2 = rng.normal(0, 2.0, (200_000, 3)).var(axis=1, ddof=1)
     ln = np.log(s2 / 4.0)
-    assert ln.mean() == pytest.approx(E.log_variance_bias(2), abs=0.01)
-    assert ln.var() == pytest.approx(E.log_variance_var(2), rel=0.02)
+    assert ln.mean() == pytest.approx(St.log_variance_bias(2), abs=0.01)
+    assert ln.var() == pytest.approx(St.log_variance_var(2), rel=0.02)
 
 
 def test_wls_matches_polyfit():
@@ -66,7 +70,7 @@ def test_wls_matches_polyfit():
     x = np.linspace(0, 1, 20)
     se = rng.uniform(0.5, 2.0, x.size)
     y = 1.0 + 2.0 * x + rng.normal(0, se)
-    f = E.wls(np.column_stack([np.ones_like(x), x]), y, se)
+    f = St.wls(np.column_stack([np.ones_like(x), x]), y, se)
     b, a = np.polyfit(x, y, 1, w=1 / se)
     assert f["beta"] == pytest.approx([a, b], rel=1e-10)
     assert f["dof"] == 18
@@ -117,14 +121,14 @@ def test_k_alpha_fit_and_growth_exact():
             rows.append({"n": n, "alpha": alpha, "one_minus_alpha2": c, "k_alpha": k, "k_alpha_se": 1e-3,
                          "two_gamma": k * c, "two_gamma_se": 1e-3 * c, "se_sample": 1e-3 * c})
     t = pd.DataFrame(rows)
-    summary, resid = E.k_alpha_fit(t)
+    summary, resid = K.k_alpha_fit(t)
     assert np.allclose(summary["b"], -0.03) and np.allclose(resid["residual"], 0.0, atol=1e-12)
     assert np.allclose(summary["a"], [0.9, 0.9 + 0.01 * math.log10(3), 0.91])
-    per_alpha, pooled = E.k_growth(t)
+    per_alpha, pooled = K.k_growth(t)
     assert np.allclose(per_alpha["slope"], 0.01) and pooled["slope"] == pytest.approx(0.01)
     assert pooled["ci95_low"] < 0.01 < pooled["ci95_high"]
     # the old k: through the origin with each point's own errors, as haff.k_table
-    old = E.k_origin(t, "se_sample")
+    old = K.k_origin(t, "se_sample")
     ref = k_table(t.assign(seeds=3, two_gamma_se=t["se_sample"]))
     assert np.allclose(old["k"], ref["k"]) and np.allclose(old["k_se"], ref["k_se"])
     assert old["label"].str.startswith("old").all()
@@ -137,7 +141,7 @@ def replicate_numbers(R, seeds, seed0):
     rng = np.random.default_rng(seed0)
     out = []
     for r in range(R):
-        nums = E.estimator_numbers(synthetic_ensemble(rng, seeds=seeds))
+        nums = C.estimator_numbers(synthetic_ensemble(rng, seeds=seeds))
         nums.insert(0, "replicate", r)
         out.append(nums)
     return pd.concat(out, ignore_index=True)
@@ -146,7 +150,7 @@ def replicate_numbers(R, seeds, seed0):
 def test_calibration_on_synthetic_replicates():
     R = 40
     numbers = replicate_numbers(R, seeds=3, seed0=2024)
-    cal = E.calibration_table(numbers).set_index("quantity")
+    cal = C.calibration_table(numbers).set_index("quantity")
     tol = 1 / math.sqrt(2 * (R - 1))  # relative sampling error of one ratio
     assert cal.loc["2gamma n=1000 alpha=0.9", "ratio_se"] == pytest.approx(
         cal.loc["2gamma n=1000 alpha=0.9", "ratio"] * tol, rel=0.3)
@@ -169,7 +173,7 @@ def test_calibration_on_synthetic_replicates():
 def test_growth_ci_coverage():
     numbers = replicate_numbers(60, seeds=4, seed0=7)
     pooled = numbers[numbers["kind"] == "pooled_slope"]
-    covered = (pooled["value"].abs() <= E.Z95 * pooled["se"]).mean()
+    covered = (pooled["value"].abs() <= St.Z95 * pooled["se"]).mean()
     # 95 % nominal; binomial sd over 60 replicates is 0.028
     assert covered > 0.86
 
@@ -190,10 +194,10 @@ def test_calibration_real_runs_small():
                                  tau_end=tau_end, record_tau=grid)
                 y[s, : ds.sizes["tau"]] = ds["ln_T"].values
             pts.append({"n": n, "alpha": alpha, "tau": grid, "ln_T_seed": y})
-        nums = E.estimator_numbers(E.point_table(pts))
+        nums = C.estimator_numbers(E.point_table(pts))
         nums.insert(0, "replicate", r)
         out.append(nums)
-    cal = E.calibration_table(pd.concat(out)).set_index("quantity")
+    cal = C.calibration_table(pd.concat(out)).set_index("quantity")
     row = cal.loc["all two_gamma"]
     assert abs(row["ratio"] - 1) < 3 * row["ratio_se"]
     assert 0.7 < row["ratio"] < 1.4
@@ -205,16 +209,16 @@ def test_calibration_real_runs_small():
 def test_moment_summary_kurtosis_and_its_error():
     rng = np.random.default_rng(9)
     for draw, kurt in ((lambda size: rng.normal(size=size), 3.0), (lambda size: rng.uniform(-1, 1, size), 1.8)):
-        m = E.seed_moments([draw(20000) for _ in range(8)])
+        m = M.seed_moments([draw(20000) for _ in range(8)])
         assert np.allclose(m[:, 0], 1.0)
-        s = E.moment_summary(m[:, 0], m[:, 1], m[:, 2])
+        s = M.moment_summary(m[:, 0], m[:, 1], m[:, 2])
         assert abs(s["kurtosis"] - kurt) < 4 * s["kurtosis_se"]
         assert s["kurtosis"] == pytest.approx(s["kurtosis_seed_mean"], rel=1e-12)  # <c^2> = 1 per seed
     # calibration of kurtosis_se: raw moments of v (not scaled), 300 sets of 5 seeds
     ks, ses = [], []
     for _ in range(300):
         v = rng.normal(0, 1, (5, 2000))
-        s = E.moment_summary((v**2).mean(axis=1), (v**4).mean(axis=1))
+        s = M.moment_summary((v**2).mean(axis=1), (v**4).mean(axis=1))
         ks.append(s["kurtosis"])
         ses.append(s["kurtosis_se"])
     ratio = np.mean(ses) / np.std(ks, ddof=1)
@@ -222,7 +226,7 @@ def test_moment_summary_kurtosis_and_its_error():
     # over several times at once
     m2 = rng.normal(1, 0.01, (6, 3))
     m4 = rng.normal(3, 0.1, (6, 3))
-    s = E.moment_summary(m2, m4)
+    s = M.moment_summary(m2, m4)
     assert s["kurtosis"].shape == (3,) and np.all(s["kurtosis_se"] > 0)
     with pytest.raises(ValueError):
-        E.moment_summary([1.0], [3.0])
+        M.moment_summary([1.0], [3.0])

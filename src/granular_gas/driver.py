@@ -13,9 +13,7 @@ import sys
 import time
 
 import numpy as np
-import xarray as xr
 
-from . import __version__
 from .impl import engine as E
 from .impl import queue as Q
 from .impl.observe import pair_moments

@@ -59,7 +59,7 @@ def grain_kurtosis(runs):
         m2 = np.array([float(r["c2"].sel(moments_tau=tau)) for r in have])
         m4 = np.array([float(r["c4"].sel(moments_tau=tau)) for r in have])
         if len(have) >= 2:
-            from .errors import moment_summary
+            from .moments import moment_summary
 
             m = moment_summary(m2, m4)
             rows.append({"tau": tau, "seeds": len(have), "kurtosis": m["kurtosis"], "kurtosis_se": m["kurtosis_se"]})

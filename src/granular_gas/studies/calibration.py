@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.ensemble import temperature_series
-from ..analysis.errors import calibration_table, estimator_numbers
+from ..analysis.calibration import calibration_table, estimator_numbers
 from ..driver import simulate
 from ..workflow import stream_seed
 from .haff import point_fits

@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis.errors import fit_variance_model, k_alpha_fit, k_growth, k_origin, point_table, with_model_errors
+from ..analysis.errors import fit_variance_model, point_table, with_model_errors
+from ..analysis.kfits import k_alpha_fit, k_growth, k_origin
 from ..output import open_run
 
 # Exponents of the variance model, var of one seed's slope ~ (1 - alpha^2)^p n^-q,

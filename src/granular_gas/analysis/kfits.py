@@ -1,0 +1,123 @@
+"""What k_alpha = 2 gamma/(1 - alpha^2) does: its fit in 1 - alpha^2 per n, its
+growth with log10 n per alpha and pooled, and the paper's single k through the
+origin (kept as a labelled comparison)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from .haff import k_fit
+from .stats import Z95, scaled_se, wls
+
+
+# -- (b) the alpha-dependence of k_alpha -------------------------------------------------
+
+
+def k_alpha_fit(table, se_column="k_alpha_se", degree=1, by_n=True):
+    """Fit k_alpha = a + b (1 - alpha^2) (+ ... up to ``degree``) weighted by ``se_column``.
+
+    Returns ``(summary, residuals)``: summary one row per n (or one row with
+    n = 0 for all points together if ``by_n`` is False) with a (k at alpha ->
+    1), a_se, b, b_se, cov_ab, k_at (a list: the fitted k at each alpha of
+    the group), chi2_per_dof, dof, points; residuals one row per point with
+    n, alpha, k_alpha, fitted, residual, pull.
+    """
+    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+    groups = t.groupby("n") if by_n else [(0, t)]
+    rows, res = [], []
+    for n, g in groups:
+        c = g["one_minus_alpha2"].values
+        X = np.column_stack([c**d for d in range(degree + 1)])
+        if len(g) < degree + 1:
+            continue
+        f = wls(X, g["k_alpha"].values, g[se_column].values)
+        row = {"n": int(n), "degree": degree, "points": int(len(g)), "dof": f["dof"], "chi2_per_dof": f["chi2_per_dof"],
+               "a": float(f["beta"][0]), "a_se": float(math.sqrt(f["cov"][0, 0])),
+               "b": float(f["beta"][1]) if degree >= 1 else math.nan,
+               "b_se": float(math.sqrt(f["cov"][1, 1])) if degree >= 1 else math.nan,
+               "cov_ab": float(f["cov"][0, 1]) if degree >= 1 else math.nan}
+        row["a_se_scaled"] = scaled_se(row["a_se"], row["chi2_per_dof"], row["dof"])
+        row["b_se_scaled"] = scaled_se(row["b_se"], row["chi2_per_dof"], row["dof"])
+        rows.append(row)
+        for (_, p), fitted, r, pull in zip(g.iterrows(), X @ f["beta"], f["residuals"], f["pulls"]):
+            res.append({"n": int(p["n"]), "alpha": float(p["alpha"]), "k_alpha": float(p["k_alpha"]),
+                        "se": float(p[se_column]), "fitted": float(fitted), "residual": float(r), "pull": float(pull)})
+    return pd.DataFrame(rows), pd.DataFrame(res)
+
+
+# -- (c) does k grow with n? ------------------------------------------------------------
+
+
+def k_growth(table, se_column="k_alpha_se"):
+    """Slope of k_alpha against log10 n: per alpha, and pooled (one slope, an intercept per alpha).
+
+    Returns ``(per_alpha, pooled)``: per_alpha one row per alpha with at least
+    two n (slope, slope_se from the errors, chi2_per_dof, slope_se_scaled =
+    se * sqrt(chi2/dof) if the straight line is rejected at 5 % else se, ci95_low/high = slope -+ 1.96 slope_se_scaled,
+    n_min, n_max, points); pooled a dict with the same keys for the common slope.
+    """
+    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+    rows = []
+
+    def summary(f, idx, extra):
+        s = float(f["beta"][idx])
+        se = float(math.sqrt(f["cov"][idx, idx]))
+        scaled = scaled_se(se, f["chi2_per_dof"], f["dof"])
+        return {**extra, "slope": s, "slope_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
+                "slope_se_scaled": scaled, "ci95_low": s - Z95 * scaled, "ci95_high": s + Z95 * scaled}
+
+    for alpha, g in t.groupby("alpha"):
+        if g["n"].nunique() < 2:
+            continue
+        x = np.log10(g["n"].values.astype(float))
+        f = wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values)
+        rows.append(summary(f, 1, {"alpha": float(alpha), "points": int(len(g)),
+                                   "n_min": int(g["n"].min()), "n_max": int(g["n"].max()),
+                                   "k_at_n_min": float(f["beta"][0] + f["beta"][1] * x.min())}))
+    per_alpha = pd.DataFrame(rows)
+    pooled = {}
+    keep = t[t.groupby("alpha")["n"].transform("nunique") >= 2]
+    if len(keep) >= 3:
+        alphas = np.sort(keep["alpha"].unique())
+        X = np.column_stack([(keep["alpha"].values == a).astype(float) for a in alphas]
+                            + [np.log10(keep["n"].values.astype(float))])
+        f = wls(X, keep["k_alpha"].values, keep[se_column].values)
+        pooled = summary(f, len(alphas), {"alpha": "pooled", "points": int(len(keep)),
+                                          "n_min": int(keep["n"].min()), "n_max": int(keep["n"].max())})
+    return per_alpha, pooled
+
+
+# -- (d) the old single k, for comparison ----------------------------------------------------
+
+
+def k_origin(table, se_column="se_sample"):
+    """The old summary: slope k of 2 gamma against 1 - alpha^2 through the origin, per n.
+
+    With ``se_column='se_sample'`` this is exactly ``haff.k_table``'s k (weights
+    1/se^2 from each point's own seeds, error inflated by sqrt(chi2/dof)):
+    kept as a labelled comparison, not as a result.  With
+    ``se_column='two_gamma_se'`` (the variance model) the weights are honest,
+    but the model k_alpha = const is still wrong at this precision (see
+    chi2_per_dof); its error is inflated by sqrt(chi2/dof) only where the
+    fit is rejected at 5 %.  Rows: n, label, k, k_se, chi2_per_dof, points.
+    """
+    label = {"se_sample": "old: through the origin, weights from each point's own seeds"}.get(
+        se_column, f"through the origin, weights 1/{se_column}^2")
+    rows = []
+    for n, g in table.groupby("n"):
+        if se_column == "se_sample":
+            k, k_se, chi2, m = k_fit(g["one_minus_alpha2"], g["two_gamma"], g[se_column])
+        else:
+            ok = np.isfinite(g["two_gamma"].values) & np.isfinite(g[se_column].values) & (g[se_column].values > 0)
+            m = int(ok.sum())
+            if m == 0:
+                continue
+            f = wls(g["one_minus_alpha2"].values[ok, None], g["two_gamma"].values[ok], g[se_column].values[ok])
+            k, chi2 = float(f["beta"][0]), f["chi2_per_dof"]
+            k_se = scaled_se(float(math.sqrt(f["cov"][0, 0])), chi2, f["dof"])
+        rows.append({"n": int(n), "label": label, "weights": se_column, "k": k, "k_se": k_se,
+                     "chi2_per_dof": chi2, "points": m})
+    return pd.DataFrame(rows)
