@@ -1,17 +1,30 @@
 """Command line: ``granular-gas simulate ... --out run.nc``.
 
-Bad parameters are reported (naming the parameter and its range) before any
-work and nothing is written; the exit status is then 2.
+Bad parameters, and an output path that cannot be written, are reported
+(naming the parameter and its range) before any work and nothing is written;
+the exit status is then 2.  Ctrl-C (SIGINT) and SIGTERM stop the command
+without writing anything (exit status 130 and 143); during the write they
+leave the old file as it was and no temporary file (see
+:mod:`granular_gas.atomic`).  A failed write (disk full) exits with status 1.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
+import signal
 import sys
 
-import numpy as np
+from .atomic import TargetError, check_target
+from .params import MAX_GRID_POINTS, ParameterError, RunParameters
 
-from .params import ParameterError, RunParameters
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
 
 
 def parse_grid(text):
@@ -27,16 +40,21 @@ def parse_grid(text):
             start, stop, step = (float(p) for p in parts)
         except ValueError:
             raise argparse.ArgumentTypeError(f"a grid is start:stop:step of numbers, got {text!r}") from None
+        if not all(math.isfinite(v) for v in (start, stop, step)):
+            raise argparse.ArgumentTypeError(f"a grid is start:stop:step of finite numbers, got {text!r}")
         if not step > 0:
             raise argparse.ArgumentTypeError(f"the step of a grid must be > 0, got {text!r}")
-        count = int(np.floor((stop - start) / step + 1e-9)) + 1
-        if count < 1 or count > 10_000_000:
-            raise argparse.ArgumentTypeError(f"a grid must have between 1 and 10^7 points, got {text!r}")
-        return tuple(float(start + i * step) for i in range(count))
+        count = (stop - start) / step + 1e-9
+        if not 0 <= count < MAX_GRID_POINTS:
+            raise argparse.ArgumentTypeError(f"a grid must have between 1 and {MAX_GRID_POINTS:,} points (stop >= start), got {text!r}")
+        return tuple(float(start + i * step) for i in range(int(count) + 1))
     try:
-        return tuple(float(p) for p in text.split(","))
+        values = tuple(float(p) for p in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"a grid is start:stop:step or a comma-separated list, got {text!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"a grid's values must be finite, got {text!r}")
+    return values
 
 
 def _simulate_parser(sub):
@@ -102,7 +120,7 @@ def _parameters(args):
         try:
             ds = open_run(args.restart)
         except (OSError, ValueError) as err:
-            raise ParameterError(f"restart must be a readable netCDF file; got {args.restart!r} ({err})") from None
+            raise ParameterError(f"restart must be a readable, intact run file; got {args.restart!r} ({err})") from None
         if "x_final" not in ds or "v_final" not in ds:
             raise ParameterError(f"restart must name a file written with --final-state; {args.restart!r} has no x_final/v_final")
         kw["x0"] = ds["x_final"].values
@@ -111,23 +129,40 @@ def _parameters(args):
     return RunParameters(**kw)
 
 
+def _simulate(args):
+    try:
+        params = _parameters(args)
+        check_target(args.out, "out")
+    except (ParameterError, TargetError) as err:
+        print(f"granular-gas: error: {err}", file=sys.stderr)
+        return 2
+    from .driver import simulate
+    from .output import write_netcdf
+
+    ds = simulate(params=params, progress=not args.quiet)
+    try:
+        write_netcdf(ds, args.out)
+    except OSError as err:
+        print(f"granular-gas: error: could not write {args.out!r} ({err}); nothing was written, an old file is unchanged", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    if args.command == "simulate":
-        try:
-            params = _parameters(args)
-        except ParameterError as err:
-            print(f"granular-gas: error: {err}", file=sys.stderr)
-            return 2
-        from .output import write_netcdf
-        from .driver import simulate
-
-        ds = simulate(params=params, progress=not args.quiet)
-        write_netcdf(ds, args.out)
-        if not args.quiet:
-            print(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}", file=sys.stderr)
-        return 0
-    return 2
+    if args.command != "simulate":
+        return 2
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return _simulate(args)
+    except KeyboardInterrupt as err:
+        what = "terminated (SIGTERM)" if isinstance(err, Terminated) else "interrupted"
+        print(f"granular-gas: {what}; {args.out} not written (an old file is unchanged)", file=sys.stderr)
+        return 143 if isinstance(err, Terminated) else 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":
