@@ -1,0 +1,349 @@
+"""Reliability, by attack: no hang, no deadlock, no lost run, no stale table, no silent corruption.
+
+Each test does what a user, a scheduler or a failing disk might do (issue 13)
+and checks the outcome: bad input is refused before any work with a message
+naming the parameter and its range; a signal or a kill during a write leaves
+the old file and no temporary file; a corrupt or missing run file is named;
+the workflow refuses bad names and sizes before it plans a job.
+"""
+
+import math
+import os
+import random
+import signal
+import stat
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+import granular_gas as gg
+from granular_gas import ParameterError
+from granular_gas.atomic import TargetError, atomic_path, check_target, write_text
+from granular_gas.output import CorruptFileError
+from conftest import ROOT, copy_workflow, snakemake
+
+CLI = [sys.executable, "-m", "granular_gas.cli", "simulate"]
+
+
+def cli(*args, timeout=120, **kw):
+    return subprocess.run([*CLI, *map(str, args)], capture_output=True, text=True, timeout=timeout, **kw)
+
+
+def small_run(**kw):
+    return gg.simulate(**{**dict(n=100, length=100.0, alpha=0.9, tau_end=2, record_tau=[0, 1, 2], seed=3), **kw})
+
+
+# -- 1. non-finite or overflowing states are refused before any work ---------
+@pytest.mark.parametrize(
+    "kw, name, allowed",
+    [
+        (dict(n=1000, length=1000.0, init="gaussian", v_max=1e308), "v_max", "sqrt(1.8e308 / (4 n))"),
+        (dict(n=1000, length=1000.0, init="uniform", v_max=1e308), "v_max", "at most 2.12e+152 at n = 1000"),
+        (dict(x0=[0.0, 1.0], v0=[1e308, 0.0], length=2.0), "v0", "sqrt(1.8e308 / (4 n))"),
+        (dict(n=1000, length=1e308), "length", "1.8e308 / 4"),
+        (dict(n=1000, length=1e-300), "length", "n * 2^-969"),
+        (dict(n=10, length=10.0, v_max=1e150, t_end=1e300, tau_end=None), "t_end", "float range"),
+        (dict(n=10, length=10.0, v_max=1e150, regularization="tc", t_c=1e300), "t_c", "float range"),
+    ],
+)
+def test_overflowing_input_is_refused_with_the_safe_range(kw, name, allowed):
+    kw = {"tau_end": 5.0, **kw}
+    with pytest.raises(ParameterError) as err:
+        gg.RunParameters(**{k: v for k, v in kw.items()})
+    assert str(err.value).startswith(name) and allowed in str(err.value), str(err.value)
+
+
+def test_the_cli_refuses_an_inf_start_instead_of_spinning(tmp_path):
+    # on main this ran forever with inf velocities
+    start = time.monotonic()
+    proc = cli("--n", 1000, "--length", 1000, "--init", "gaussian", "--v-max", 1e308, "--tau-end", 5,
+               "--max-events", 1000, "--wall-time", 5, "--out", tmp_path / "x.nc", timeout=60)
+    assert proc.returncode == 2 and "v_max must be" in proc.stderr and "at most" in proc.stderr, proc.stderr
+    assert time.monotonic() - start < 30 and list(tmp_path.iterdir()) == []
+
+
+def test_the_edges_of_the_safe_range_run_without_inf():
+    from granular_gas import params as P
+
+    n = 1000
+    for kw in (
+        dict(init="uniform", v_max=math.sqrt(P.FLOAT_MAX / (4 * n)), boundary="periodic"),
+        dict(init="gaussian", v_max=math.sqrt(P.FLOAT_MAX / (4 * n)) / (P.GAUSS_SIGMAS / math.sqrt(3))),
+        dict(v_max=P.V_MAX_MIN, length=P.GAP_MIN * n * 1.01),
+        dict(length=P.LENGTH_MAX, boundary="periodic"),
+    ):
+        ds = gg.simulate(**{"n": n, "length": 1000.0, "tau_end": 5, "record_tau": [0, 5], "max_events": 10**6, "wall_time": 10, **kw})
+        assert ds.attrs["status"] == "tau_end", kw
+        assert np.all(np.isfinite(ds.ln_T.values)) and np.all(np.isfinite(ds.T.values)), kw
+
+
+# -- 2 and 5. signals and kills during a write ---------------------------------
+def _start_write(tmp_path, script):
+    """Start a process that writes tmp_path/run.nc over an old one; return it once its temporary file exists."""
+    old = tmp_path / "run.nc"
+    gg.write_netcdf(small_run(), old)
+    os.chmod(old, 0o640)
+    before = old.read_bytes()
+    proc = subprocess.Popen(script, cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if [p for p in tmp_path.iterdir() if p.name != "run.nc"]:
+            break
+        if proc.poll() is not None:
+            raise AssertionError(f"the writer ended before writing: {proc.stderr.read()}")
+        time.sleep(0.02)
+    else:
+        proc.kill()
+        raise AssertionError("no temporary file appeared")
+    time.sleep(0.2)  # inside the writer
+    return proc, old, before
+
+
+BIG = ["--n", 200_000, "--length", 200_000, "--tau-end", 1, "--snapshot-tau", "0:1:0.05", "--quiet", "--out", "run.nc"]
+
+
+@pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_during_the_write_keeps_the_old_file_and_never_deadlocks(tmp_path, signum, status):
+    # on main, SIGINT here deadlocked inside xarray's lock, and SIGTERM left run.nc.*.tmp
+    proc, old, before = _start_write(tmp_path, [*CLI, *map(str, BIG)])
+    proc.send_signal(signum)
+    try:
+        proc.wait(timeout=120)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise AssertionError("deadlock: the writer did not stop after the signal")
+    assert proc.returncode == status, proc.stderr.read()
+    assert old.read_bytes() == before and stat.S_IMODE(old.stat().st_mode) == 0o640
+    assert [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+    gg.open_run(old)
+
+
+def test_sigterm_in_a_library_write_ends_the_process_as_sigterm_does(tmp_path):
+    # a workflow job (no CLI, default SIGTERM): cleaned up, then killed by the signal
+    code = (
+        "import granular_gas as gg, numpy as np;"
+        "ds = gg.simulate(n=200000, length=2e5, tau_end=1, snapshot_tau=np.arange(0, 1.01, 0.05));"
+        "gg.write_netcdf(ds, 'run.nc')"
+    )
+    proc, old, before = _start_write(tmp_path, [sys.executable, "-c", code])
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=120)
+    assert proc.returncode == -signal.SIGTERM
+    assert old.read_bytes() == before and [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+
+
+def test_kill_9_leaves_a_hidden_temporary_file_that_the_next_write_removes(tmp_path):
+    proc, old, before = _start_write(tmp_path, [*CLI, *map(str, BIG)])
+    proc.kill()
+    proc.wait(timeout=60)
+    left = [p.name for p in tmp_path.iterdir() if p.name != "run.nc"]
+    assert old.read_bytes() == before
+    assert len(left) == 1 and left[0].startswith(".run.nc.") and left[0].endswith(".tmp"), left
+    gg.write_netcdf(small_run(), old)  # the next write of the same file cleans up after the dead process
+    assert [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+
+
+def test_files_get_the_umask_mode_and_replaced_files_keep_theirs(tmp_path):
+    old_umask = os.umask(0o002)
+    try:
+        gg.write_netcdf(small_run(), tmp_path / "a.nc")
+        write_text(tmp_path / "a.csv", "x\n1\n")
+    finally:
+        os.umask(old_umask)
+    # mkstemp made every file 0600 whatever the umask
+    assert stat.S_IMODE((tmp_path / "a.nc").stat().st_mode) == 0o664
+    assert stat.S_IMODE((tmp_path / "a.csv").stat().st_mode) == 0o664
+    os.chmod(tmp_path / "a.nc", 0o644)
+    gg.write_netcdf(small_run(seed=4), tmp_path / "a.nc")
+    assert stat.S_IMODE((tmp_path / "a.nc").stat().st_mode) == 0o644
+
+
+def test_a_failed_write_disk_full_keeps_the_old_file(tmp_path, monkeypatch):
+    import errno
+
+    path = tmp_path / "run.nc"
+    gg.write_netcdf(small_run(), path)
+    before = path.read_bytes()
+
+    def full(self, *a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("xarray.Dataset.to_netcdf", full)
+    with pytest.raises(OSError, match="No space left"):
+        gg.write_netcdf(small_run(seed=5), path)
+    assert path.read_bytes() == before and [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+
+
+# -- 3. the output path is checked before the run ------------------------------
+def _unwritable_dir(tmp_path):
+    if os.geteuid() == 0:  # root writes anywhere but on read-only file systems
+        return "/proc"
+    d = tmp_path / "ro"
+    d.mkdir()
+    d.chmod(0o500)
+    return str(d)
+
+
+@pytest.mark.parametrize("kind", ["read-only directory", "a directory", "empty", "parent is a file", "missing parent in read-only"])
+def test_an_unwritable_target_is_refused_before_the_run(tmp_path, kind):
+    ro = _unwritable_dir(tmp_path)
+    (tmp_path / "afile").write_text("x")
+    out = {
+        "read-only directory": f"{ro}/run.nc",
+        "a directory": str(tmp_path),
+        "empty": "",
+        "parent is a file": str(tmp_path / "afile" / "run.nc"),
+        "missing parent in read-only": f"{ro}/sub/dir/run.nc",
+    }[kind]
+    # a run long enough that refusing it after the run would show
+    start = time.monotonic()
+    proc = cli("--n", 100_000, "--length", 100_000, "--tau-end", 200, "--out", out, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert "out must" in proc.stderr or "out " in proc.stderr, proc.stderr
+    assert time.monotonic() - start < 20
+    with pytest.raises(TargetError):
+        check_target(out)
+
+
+def test_a_missing_parent_that_can_be_created_is_accepted(tmp_path):
+    out = tmp_path / "new" / "dir" / "run.nc"
+    assert check_target(out) == str(out)
+    assert not (tmp_path / "new").exists()  # checking creates nothing
+    proc = cli("--n", 50, "--length", 50, "--tau-end", 1, "--out", out, "--quiet")
+    assert proc.returncode == 0 and out.exists()
+
+
+def test_atomic_path_leaves_nothing_when_the_body_fails(tmp_path):
+    with pytest.raises(RuntimeError):
+        with atomic_path(tmp_path / "x.txt") as tmp:
+            open(tmp, "w").write("half")
+            raise RuntimeError("boom")
+    assert list(tmp_path.iterdir()) == []
+
+
+# -- 6. corruption is noticed and named --------------------------------------
+@pytest.fixture(scope="module")
+def run_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("corrupt") / "run.nc"
+    ds = gg.simulate(n=300, length=300.0, alpha=0.9, tau_end=5, record_tau=np.linspace(0, 5, 51), snapshot_tau=[5], final_state=True, seed=1)
+    gg.write_netcdf(ds, path)
+    return path, gg.open_run(path)
+
+
+def test_a_flipped_bit_in_the_data_is_named(run_file, tmp_path):
+    path, good = run_file
+    raw = bytearray(path.read_bytes())
+    # the tau coordinate is stored uncompressed: flip a bit of one of its values
+    where = bytes(raw).find(good.tau.values.tobytes()[8 * 3 : 8 * 5])
+    assert where > 0
+    raw[where + 2] ^= 0x10
+    bad = tmp_path / "bad.nc"
+    bad.write_bytes(bytes(raw))
+    with pytest.raises(CorruptFileError, match="bad.nc"):
+        gg.open_run(bad)
+
+
+def test_no_random_byte_flip_changes_the_data_silently(run_file, tmp_path):
+    import xarray as xr
+
+    path, good = run_file
+    raw = path.read_bytes()
+    rng = random.Random(13)
+    silent = []
+    caught = 0
+    bad = tmp_path / "bad.nc"
+    for _ in range(300):
+        b = bytearray(raw)
+        k = rng.randrange(len(b))
+        b[k] ^= 1 << rng.randrange(8)
+        bad.write_bytes(bytes(b))
+        try:
+            read = gg.open_run(bad)
+        except CorruptFileError as err:
+            assert "bad.nc" in str(err)
+            caught += 1
+            continue
+        try:
+            xr.testing.assert_identical(read, good)
+        except AssertionError:
+            silent.append(k)
+    assert silent == [] and caught > 0
+
+
+def test_a_truncated_or_missing_file_is_named(run_file, tmp_path):
+    path, _ = run_file
+    cut = tmp_path / "cut.nc"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    with pytest.raises(CorruptFileError, match=r"cut\.nc.*corrupt or truncated"):
+        gg.open_run(cut)
+    with pytest.raises(FileNotFoundError, match=r"gone\.nc.*does not exist"):
+        gg.open_run(tmp_path / "gone.nc")
+    # and the command line says so for a restart
+    proc = cli("--restart", cut, "--length", 300, "--tau-end", 1, "--out", tmp_path / "r.nc")
+    assert proc.returncode == 2 and "cut.nc" in proc.stderr and "corrupt" in proc.stderr
+
+
+# -- 8. size guards ----------------------------------------------------------
+def test_n_beyond_the_memory_is_refused_with_the_limit_and_the_override(monkeypatch):
+    monkeypatch.setenv("GRANULAR_GAS_MEMORY_LIMIT", "8G")
+    with pytest.raises(ParameterError) as err:
+        gg.RunParameters(n=2**31 - 2, length=1e9, tau_end=1)
+    text = str(err.value)
+    assert text.startswith("n must be at most") and "GRANULAR_GAS_MEMORY_LIMIT" in text and "8 GB" in text, text
+    # snapshots count
+    with pytest.raises(ParameterError, match="with 200 snapshots"):
+        gg.RunParameters(n=10**6, length=1e6, tau_end=1, snapshot_tau=np.linspace(0, 1, 200))
+    monkeypatch.setenv("GRANULAR_GAS_MEMORY_LIMIT", "none")
+    gg.RunParameters(n=2**31 - 2, length=1e9, tau_end=1)
+    monkeypatch.delenv("GRANULAR_GAS_MEMORY_LIMIT")
+    with pytest.raises(ParameterError, match="this (machine|container)"):
+        gg.RunParameters(n=2**31 - 2, length=1e9, tau_end=1)
+
+
+def test_tau_end_and_grids_have_caps():
+    with pytest.raises(ParameterError, match=r"tau_end must be a finite number >= 0 and at most 1\.8e\+13 at n = 1000.*2\^53"):
+        gg.RunParameters(n=1000, length=1000.0, tau_end=1e15)
+    with pytest.raises(ParameterError, match="record_tau must be .* at most 1,000,000"):
+        gg.RunParameters(n=10, length=10.0, tau_end=1, record_tau=np.linspace(0, 1, 1_000_001))
+    start = time.monotonic()
+    gg.RunParameters(n=10, length=10.0, tau_end=1, record_tau=np.linspace(0, 1, 1_000_000))
+    assert time.monotonic() - start < 5
+
+
+# -- 9. strict types, and a suggestion for a misspelled keyword ----------------
+@pytest.mark.parametrize(
+    "change, name, allowed",
+    [
+        (dict(alpha="0.9"), "alpha", "in (0, 1]"),
+        (dict(final_state="no"), "final_state", "True or False"),
+        (dict(n="10"), "n", "an integer"),
+        (dict(seed=True), "seed", "an integer"),
+        (dict(length=[10.0]), "length", "finite number"),
+        (dict(boundary=["walls"]), "boundary", "one of"),
+        (dict(record_tau="0,1"), "record_tau", "finite tau values"),
+        (dict(record_tau=["0", "1"]), "record_tau", "finite tau values"),
+    ],
+)
+def test_wrong_types_are_refused(change, name, allowed):
+    with pytest.raises(ParameterError) as err:
+        gg.simulate(**{**dict(n=10, length=10.0, tau_end=1.0), **change})
+    assert str(err.value).startswith(name) and allowed in str(err.value), str(err.value)
+
+
+def test_a_misspelled_keyword_gets_a_suggestion():
+    with pytest.raises(ParameterError) as err:
+        gg.simulate(n=10, length=10.0, tau_end=1.0, alfa=0.9)
+    text = str(err.value)
+    assert text.startswith("alfa is not a parameter") and "did you mean 'alpha'?" in text and "__init__" not in text
+    with pytest.raises(ParameterError, match="did you mean 'tau_end'"):
+        gg.RunParameters(n=10, length=10.0, tauend=1.0)
+
+
+@pytest.mark.parametrize("grid", ["0:inf:1", "0:nan:1", "0:1e300:1e-300", "0,inf", "5:1:1"])
+def test_a_bad_cli_grid_is_a_message_not_a_traceback(tmp_path, grid):
+    proc = cli("--n", 10, "--length", 10, "--tau-end", 1, "--record-tau", grid, "--out", tmp_path / "x.nc")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr and "grid" in proc.stderr, proc.stderr
