@@ -1,10 +1,41 @@
 # Configuration checks and every helper and input function of the rules.
+import os
+import re
+import sys
+
 import granular_gas.workflow as gw
 from granular_gas.params import ParameterError, RunParameters
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+# names that become path components: no spaces, no slashes, no leading dot
+# or dash (the schema says the same; these give the clearer message)
+NAME_PATTERN = r"[A-Za-z0-9_][A-Za-z0-9_.+-]*"
+# outdir: relative (inside the working directory: no "..", ".", or empty
+# component) unless an explicit absolute path
+OUTDIR_PATTERN = r"[/]?[A-Za-z0-9_+-][A-Za-z0-9_.+-]*(/[A-Za-z0-9_+-][A-Za-z0-9_.+-]*)*"
+# the most tau values of one recorded grid (each job's params hold its grids)
+WORKFLOW_MAX_GRID = 100_000
 
+
+def _check_names():
+    """Ensemble names and outdir, before the schema (whose messages are vaguer)."""
+    outdir = config.get("outdir")
+    if isinstance(outdir, str) and not re.fullmatch(OUTDIR_PATTERN, outdir):
+        raise WorkflowError(
+            f"config: outdir must be a relative path inside the working directory (letters, digits, _ . + -, "
+            f"components separated by /, none empty, '.' or '..', no trailing /) or an absolute path; got {outdir!r}"
+        )
+    ensembles = config.get("ensembles")
+    for name in ensembles if isinstance(ensembles, dict) else ():
+        if not re.fullmatch(NAME_PATTERN, str(name)):
+            raise WorkflowError(
+                f"config: ensemble names must match {NAME_PATTERN} (letters, digits, _ . + -, not starting with . or -; "
+                f"they are folder names under runs/); got {name!r}"
+            )
+
+
+_check_names()
 validate(config, "../schemas/config.schema.yaml")
 
 OUT = config["outdir"]
@@ -92,6 +123,15 @@ def _check_config():
         raise WorkflowError("config: the figure-7 ensemble must record histograms (record.histogram)")
     if "temperature" not in ensemble(config["haff_fit"]["ensemble"]).get("record", {}):
         raise WorkflowError("config: the Haff-fit ensemble must record the temperature (record.temperature)")
+    for name, ens in config["ensembles"].items():
+        # a setting of another regularisation would be silently ignored
+        for key, model in (("t_c", "tc"), ("delta", "cutoff")):
+            if ens.get(key) is not None and ens.get("regularization", "none") != model:
+                raise WorkflowError(
+                    f"config: ensembles.{name}.{key} must be left out unless regularization: {model} "
+                    f"(it is {ens.get('regularization', 'none')!r}, so {key} would be ignored); got {ens[key]!r}"
+                )
+        _check_grids(name, ens)
     # every run's parameters, through the engine's own validation, before any job
     for name, ens in config["ensembles"].items():
         for n, alpha in gw.points(ens):
@@ -103,7 +143,53 @@ def _check_config():
                 raise WorkflowError(f"config: ensembles.{name} (n={n}, alpha={alpha}): {err}")
 
 
+def _check_grids(name, ens):
+    """Recorded grids small enough to plan (before any list of them is built)."""
+    ends = [gw.tau_end(ens, a) for a in ens["alpha"] if ens.get("tau_end") is not None or a < 1]
+    end = max(ends, default=0.0)
+    for kind, spec in (ens.get("record") or {}).items():
+        if kind in ("histogram_bins", "histogram_range") or spec is None:
+            continue
+        if isinstance(spec, dict):
+            count = spec.get("points") or spec.get("log_points") or len(spec.get("haff", ()))
+            if "step" in spec:
+                count = end / float(spec["step"]) + 1
+        else:
+            count = len(spec)
+        if count > WORKFLOW_MAX_GRID:
+            raise WorkflowError(
+                f"config: ensembles.{name}.record.{kind} must have at most {WORKFLOW_MAX_GRID:,} points "
+                f"(every job carries its grids; more makes planning slow); got {count:,.0f}"
+            )
+
+
+def _warn_deleted_runs():
+    """Run files built before (their benchmark is there) but deleted since.
+
+    Snakemake does not rebuild a deleted intermediate file while what was
+    computed from it is up to date ("Nothing to be done"); name them and the
+    command that rebuilds them.
+    """
+    missing = [
+        gw.run_path(OUT, name, n, a, s)
+        for name, ens in config["ensembles"].items()
+        for n, a, s in gw.runs(ens)
+        if not os.path.exists(gw.run_path(OUT, name, n, a, s))
+        and os.path.exists(f"{OUT}/benchmarks/simulate/{name}/n~{gw.fmt(n)}/alpha~{gw.fmt(a)}/seed~{s}.tsv")
+    ]
+    if missing:
+        shown = " ".join(f"'{m}'" for m in missing[:20]) + (" ..." if len(missing) > 20 else "")
+        print(
+            f"granular-gas: {len(missing)} run file(s) were built before but are missing now (deleted?): {shown}\n"
+            "granular-gas: Snakemake rebuilds them only when something that reads them must rerun; to rebuild "
+            f"them now: snakemake --cores all {shown}",
+            file=sys.stderr,
+        )
+    return missing
+
+
 _check_config()
+DELETED_RUNS = _warn_deleted_runs()
 
 
 # light steps run where snakemake runs, not as cluster jobs

@@ -7,7 +7,10 @@ additionalProperties: false
 properties:
   outdir:
     type: string
-    description: Folder for every result (runs, series, tables, figures, benchmarks).
+    description: >
+      Folder for every result (runs, series, tables, figures, benchmarks): a relative path inside the
+      working directory (no empty, '.' or '..' component, no trailing /) or an explicit absolute path.
+    pattern: "^/?[A-Za-z0-9_+-][A-Za-z0-9_.+-]*(/[A-Za-z0-9_+-][A-Za-z0-9_.+-]*)*$"
     default: results
   publish:
     type: boolean
@@ -16,8 +19,11 @@ properties:
 
   ensembles:
     type: object
-    description: Named families of runs that differ only in (n, alpha, seed).
+    description: >
+      Named families of runs that differ only in (n, alpha, seed).  A name is a folder under runs/:
+      letters, digits, _ . + -, not starting with . or -.
     minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_][A-Za-z0-9_.+-]*$"}
     additionalProperties:
       type: object
       additionalProperties: false
@@ -47,8 +53,8 @@ properties:
         haff_times: {type: number, exclusiveMinimum: 0, description: "End of the runs in Haff times: tau_end = haff_times / (1 - alpha^2)."}
         max_events: {type: integer, minimum: 1, description: Event budget per run (a safety net; default none).}
         regularization: {enum: [none, tc, cutoff], default: none, description: "Against inelastic collapse: the TC model or a relative-velocity cutoff."}
-        t_c: {type: number, exclusiveMinimum: 0, description: TC model contact time (physical time units).}
-        delta: {type: number, exclusiveMinimum: 0, description: Velocity cutoff (physical velocity units).}
+        t_c: {type: number, exclusiveMinimum: 0, description: "TC model contact time (physical time units); only with regularization: tc."}
+        delta: {type: number, exclusiveMinimum: 0, description: "Velocity cutoff (physical velocity units); only with regularization: cutoff."}
         on_collapse: {enum: [stop, continue], default: stop, description: What a run does at a detected collapse.}
         record:
           type: object
@@ -244,7 +250,7 @@ $defs:
       - type: object
         additionalProperties: false
         required: [points]
-        properties: {points: {type: integer, minimum: 2}}
+        properties: {points: {type: integer, minimum: 2, description: "At most 10^5 (checked before any job: every job carries its grids)."}}
       - type: object
         additionalProperties: false
         required: [step]
@@ -254,7 +260,7 @@ $defs:
         required: [log_points, first]
         description: "0, then log_points values evenly spaced in log tau from first to tau_end"
         properties:
-          log_points: {type: integer, minimum: 2}
+          log_points: {type: integer, minimum: 2, description: At most 10^5.}
           first: {type: number, exclusiveMinimum: 0}
       - type: object
         additionalProperties: false
