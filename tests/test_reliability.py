@@ -10,6 +10,8 @@ the workflow refuses bad names and sizes before it plans a job.
 import math
 import os
 import random
+import re
+import shutil
 import signal
 import stat
 import subprocess
@@ -79,6 +81,28 @@ def test_the_edges_of_the_safe_range_run_without_inf():
         ds = gg.simulate(**{"n": n, "length": 1000.0, "tau_end": 5, "record_tau": [0, 5], "max_events": 10**6, "wall_time": 10, **kw})
         assert ds.attrs["status"] == "tau_end", kw
         assert np.all(np.isfinite(ds.ln_T.values)) and np.all(np.isfinite(ds.T.values)), kw
+
+
+# -- Ctrl-C and SIGTERM during a run ------------------------------------------
+@pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_during_the_run_stops_it_and_leaves_no_partial_file(tmp_path, signum, status):
+    # alpha = 1 never collapses: 2.5e8 collisions, tens of seconds
+    proc = subprocess.Popen([*CLI, "--n", "100000", "--length", "100000", "--alpha", "1", "--tau-end", "5000", "--quiet", "--out", "run.nc"],
+                            cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    time.sleep(4)
+    assert proc.poll() is None
+    proc.send_signal(signum)
+    try:
+        _, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise AssertionError("the run did not stop after the signal")
+    names = [p.name for p in tmp_path.iterdir()]
+    if proc.returncode == status:  # stopped: nothing written
+        assert names == [] and "Traceback" not in err, err
+    else:  # or stopped early and wrote a complete file that says so
+        assert proc.returncode == 0 and names == ["run.nc"], err
+        assert gg.open_run(tmp_path / "run.nc").attrs["status"] != "tau_end"
 
 
 # -- 2 and 5. signals and kills during a write ---------------------------------
@@ -347,3 +371,157 @@ def test_a_misspelled_keyword_gets_a_suggestion():
 def test_a_bad_cli_grid_is_a_message_not_a_traceback(tmp_path, grid):
     proc = cli("--n", 10, "--length", 10, "--tau-end", 1, "--record-tau", grid, "--out", tmp_path / "x.nc")
     assert proc.returncode == 2 and "Traceback" not in proc.stderr and "grid" in proc.stderr, proc.stderr
+
+
+# -- 4, 8, 9 in the workflow: bad names, outdir, sizes, ignored settings (dry runs) --
+@pytest.fixture(scope="module")
+def bare_workflow(tmp_path_factory):
+    wd = tmp_path_factory.mktemp("wf-bare")
+    copy_workflow(wd)
+    (wd / "quick.orig").write_text((wd / "quick.yaml").read_text())
+    return wd
+
+
+def _full_ensemble(**change):
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())["ensembles"]["haff_gauss"]
+    return {**base, "n": [100], "alpha": [0.9], **change}
+
+
+BAD_CONFIGS = [
+    ("space in a name", lambda c: c["ensembles"].__setitem__("my ens", _full_ensemble()), "ensemble names must match", "'my ens'"),
+    ("path in a name", lambda c: c["ensembles"].__setitem__("../x", _full_ensemble()), "ensemble names must match", "'../x'"),
+    ("empty outdir", lambda c: c.__setitem__("outdir", ""), "outdir must be a relative path", "got ''"),
+    ("outdir outside", lambda c: c.__setitem__("outdir", "../elsewhere"), "outdir must be a relative path", "'../elsewhere'"),
+    ("t_c ignored", lambda c: c["ensembles"]["haff"].__setitem__("t_c", 1e-8), "ensembles.haff.t_c must be left out unless regularization: tc", "1e-08"),
+    ("huge n", lambda c: c["ensembles"]["haff"].__setitem__("n", [300, 1000, 2_000_000_000]), "n must be at most", "GRANULAR_GAS_MEMORY_LIMIT"),
+    ("huge tau_end", lambda c: c["ensembles"]["cluster"].__setitem__("tau_end", 1e15), "tau_end must be a finite number >= 0 and at most", "2^53"),
+    ("many points", lambda c: c["ensembles"]["haff"]["record"].__setitem__("temperature", {"points": 3_000_000}), "ensembles.haff.record.temperature must have at most 100,000 points", "3,000,000"),
+]
+
+
+@pytest.mark.parametrize("what, change, message, detail", BAD_CONFIGS, ids=[b[0] for b in BAD_CONFIGS])
+def test_the_workflow_refuses_bad_names_outdir_and_sizes_before_planning(bare_workflow, what, change, message, detail):
+    cfg = yaml.safe_load((bare_workflow / "quick.orig").read_text())
+    change(cfg)
+    (bare_workflow / "quick.yaml").write_text(yaml.safe_dump(cfg))
+    start = time.monotonic()
+    proc = snakemake(bare_workflow, "-n", check=False, timeout=300)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0, text[-2000:]
+    assert message in text and detail in text, text[-2000:]
+    assert time.monotonic() - start < 30
+
+
+def test_an_absolute_outdir_is_allowed(bare_workflow, tmp_path):
+    cfg = yaml.safe_load((bare_workflow / "quick.orig").read_text())
+    cfg["outdir"] = str(tmp_path / "abs")
+    (bare_workflow / "quick.yaml").write_text(yaml.safe_dump(cfg))
+    proc = snakemake(bare_workflow, "-n", check=False)
+    assert proc.returncode == 0 and f"{tmp_path}/abs/runs/haff/" in proc.stdout
+
+
+# -- 6 and 7 in the workflow: deleted and corrupt run files, interrupted runs --
+RUN = "out/runs/haff/n~300/alpha~0.9/seed~0.nc"
+SERIES = "out/series/haff/n~300/alpha~0.9.nc"
+
+
+@pytest.fixture(scope="module")
+def built(bare_workflow):
+    """The bare copy with one series and its runs built for real (a few seconds, not the whole preset)."""
+    wd = bare_workflow
+    (wd / "quick.yaml").write_text((wd / "quick.orig").read_text())
+    snakemake(wd, "--", SERIES)
+    assert "Nothing to be done" in snakemake(wd, "-n", "--", SERIES).stdout
+    return wd
+
+
+@pytest.mark.workflow
+def test_a_deleted_run_file_is_named_and_rebuilt_by_the_documented_command(built, tmp_path):
+    wd = built
+    run = wd / RUN
+    backup = tmp_path / "run.nc"
+    shutil.copy2(run, backup)
+    run.unlink()
+    try:
+        proc = snakemake(wd, "-n", "--", SERIES)
+        # Snakemake's rule: a deleted intermediate is rebuilt only when a consumer must rerun
+        assert "Nothing to be done" in proc.stdout
+        assert "missing now (deleted?)" in proc.stderr and RUN in proc.stderr, proc.stderr[-2000:]
+        jobs = snakemake(wd, "-n", "--", RUN).stdout
+        assert re.search(r"^simulate\s+1\s*$", jobs, re.M) and re.search(r"^total\s+1\s*$", jobs, re.M), jobs[-1500:]
+    finally:
+        shutil.copy2(backup, run)
+    assert "Nothing to be done" in snakemake(wd, "-n", "--", SERIES).stdout
+
+
+@pytest.mark.workflow
+def test_a_corrupt_run_file_stops_its_reader_with_its_name(built, tmp_path):
+    wd = built
+    run, series = wd / RUN, wd / SERIES
+    keep_run, keep_series = tmp_path / "run.nc", tmp_path / "series.nc"
+    shutil.copy2(run, keep_run)
+    shutil.copy2(series, keep_series)
+    try:
+        run.write_bytes(keep_run.read_bytes()[: keep_run.stat().st_size // 2])
+        proc = snakemake(wd, "--cores", "1", "--forcerun", "series", "--", SERIES, check=False, cores=False)
+        text = proc.stdout + proc.stderr
+        assert proc.returncode != 0 and "corrupt or truncated" in text and "seed~0.nc" in text, text[-3000:]
+        # delete it, and the same command rebuilds it first
+        run.unlink()
+        jobs = snakemake(wd, "-n", "--", SERIES).stdout
+        assert re.search(r"^simulate\s+1\s*$", jobs, re.M) and re.search(r"^series\s+1\s*$", jobs, re.M), jobs[-1500:]
+    finally:
+        for keep, path in ((keep_run, run), (keep_series, series)):
+            path.parent.mkdir(parents=True, exist_ok=True)  # Snakemake removes a failed job's empty folders
+            shutil.copy2(keep, path)
+    assert "Nothing to be done" in snakemake(wd, "-n", "--", SERIES).stdout
+
+
+def _slow_target(wd):
+    cfg = yaml.safe_load((wd / "quick.yaml").read_text())
+    cfg["ensembles"]["slow"] = _full_ensemble(n=[1_000_000], tau_end=200.0, haff_times=None, record={"temperature": {"points": 11}})
+    cfg["ensembles"]["slow"].pop("haff_times")
+    (wd / "quick.yaml").write_text(yaml.safe_dump(cfg))
+    return "out/runs/slow/n~1000000/alpha~0.9/seed~0.nc", wd / "out/logs/simulate/slow/n~1000000/alpha~0.9/seed~0.log"
+
+
+def _start_and_stop(wd, target, log, signum):
+    from conftest import workflow_env
+
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "1", "--configfile", "quick.yaml", "--", target]
+    proc = subprocess.Popen(cmd, cwd=wd, env=workflow_env(wd), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not log.exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    assert proc.poll() is None, proc.stdout.read()
+    os.killpg(proc.pid, signum)  # the terminal's Ctrl-C or kill -9 reach the whole group
+    out, _ = proc.communicate(timeout=120)
+    return out
+
+
+@pytest.mark.workflow
+def test_an_interrupted_workflow_resumes_as_the_readme_says(built):
+    wd = built
+    original = (wd / "quick.yaml").read_text()
+    target, log = _slow_target(wd)
+    try:
+        # kill -9: the lock stays; --unlock, and nothing else, resumes
+        _start_and_stop(wd, target, log, signal.SIGKILL)
+        assert not (wd / target).exists()
+        proc = snakemake(wd, "--cores", "1", "--", target, check=False, cores=False)
+        assert proc.returncode != 0 and "--unlock" in proc.stdout + proc.stderr
+        snakemake(wd, "--unlock", cores=False)
+        jobs = snakemake(wd, "-n", "--", target).stdout
+        assert re.search(r"^simulate\s+1\s*$", jobs, re.M) and "rerun-incomplete" not in jobs
+        # Ctrl-C: Snakemake stops its jobs and unlocks; the same command resumes
+        log.unlink()
+        _start_and_stop(wd, target, log, signal.SIGINT)
+        locks = wd / ".snakemake" / "locks"
+        assert not (wd / target).exists() and not (locks.exists() and list(locks.iterdir()))
+        proc = snakemake(wd, "-n", "--", target)
+        assert re.search(r"^simulate\s+1\s*$", proc.stdout, re.M) and "rerun-incomplete" not in proc.stdout + proc.stderr
+    finally:
+        (wd / "quick.yaml").write_text(original)
+    readme = (ROOT / "README.md").read_text()
+    assert "--unlock" in readme and "--rerun-incomplete" in readme and "What happens when" in readme
