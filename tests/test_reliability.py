@@ -146,6 +146,21 @@ def test_a_signal_during_the_write_keeps_the_old_file_and_never_deadlocks(tmp_pa
     gg.open_run(old)
 
 
+def test_a_second_signal_during_the_write_stops_at_once(tmp_path):
+    proc, old, before = _start_write(tmp_path, [*CLI, *map(str, BIG)])
+    proc.send_signal(signal.SIGINT)
+    # the first is acted on when the writer's current C call returns: its temporary file goes
+    deadline = time.monotonic() + 60
+    while [p for p in tmp_path.iterdir() if p.name != "run.nc"] and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert proc.poll() is None, "the write ended before the second signal; make it bigger"
+    start = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    proc.wait(timeout=60)
+    assert proc.returncode == -signal.SIGINT and time.monotonic() - start < 2
+    assert old.read_bytes() == before and [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+
+
 def test_sigterm_in_a_library_write_ends_the_process_as_sigterm_does(tmp_path):
     # a workflow job (no CLI, default SIGTERM): cleaned up, then killed by the signal
     code = (

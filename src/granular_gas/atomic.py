@@ -15,10 +15,11 @@ Temporary names are ``.{name}.{host}.{pid}.{random}.tmp`` (hidden, next to
 the target).  SIGINT, SIGTERM and SIGHUP are deferred while the body runs (in
 the main thread), so no signal interrupts a writer half-way, inside a library
 lock (raising ``KeyboardInterrupt`` inside xarray's netCDF writer deadlocked):
-when the body returns, the temporary file is discarded, the old target kept,
-and the signal re-delivered (``KeyboardInterrupt`` for SIGINT; SIGTERM then
-ends the process as it would have).  A second signal during the same write
-removes the temporary file and exits at once (status 128 + signal number).
+the handler runs when the writer's current C call returns; it removes the
+temporary file, and when the body returns the old target is kept and the
+signal re-delivered (``KeyboardInterrupt`` for SIGINT; SIGTERM then ends the
+process as it would have).  A second signal during the same write ends the
+process at once (the signal's default action, in the kernel).
 SIGKILL cannot be caught: it leaves the temporary file, which the next write
 of the same target on the same host removes (its process is gone), and which
 is otherwise harmless (``find DIR -name '.*.tmp' -mmin +60 -delete``).
@@ -133,16 +134,17 @@ class _Deferred:
 
     def _handler(self, signum, frame):
         self.received.append(signum)
-        if len(self.received) == 1:
-            print(
-                f"granular-gas: signal {signum} while writing {os.path.basename(self.tmp)}: "
-                "the old file is kept; stopping when the write returns (again to stop at once)",
-                file=sys.stderr, flush=True,
-            )
-            return
+        # the write is discarded anyway: remove its file now, and let a second
+        # signal act at once, in the kernel, even inside a long C call
         with contextlib.suppress(OSError):
             os.remove(self.tmp)
-        os._exit(128 + signum)
+        for other in self.saved:
+            signal.signal(other, signal.SIG_DFL)
+        print(
+            f"granular-gas: {signal.Signals(signum).name} while writing {os.path.basename(self.tmp)}: the old file "
+            "is kept; stopping when the write returns (a second signal stops at once)",
+            file=sys.stderr, flush=True,
+        )
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
