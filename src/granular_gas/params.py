@@ -175,7 +175,12 @@ def _tau_grid(name, values, tau_end):
         _fail(name, allowed, values)
     if isinstance(values, range):
         values = list(values)
-    arr = np.atleast_1d(np.asarray(values, dtype=object) if not isinstance(values, np.ndarray) else values)
+    try:
+        arr = np.atleast_1d(np.asarray(values))
+    except (TypeError, ValueError):
+        arr = np.atleast_1d(np.asarray(values, dtype=object))
+    if arr.dtype.kind == "b":
+        _fail(name, allowed, values)
     if arr.ndim != 1:
         _fail(name, allowed, f"an array of shape {arr.shape}")
     if arr.size > MAX_GRID_POINTS:
