@@ -128,13 +128,13 @@ def publish(smk):
     """Copy the PNGs into the committed gallery and splice the block into the README."""
     import os
 
+    from ..atomic import atomic_path
     from ..report import splice
 
     for src, dst in zip(_files(smk.input.figures), _files(smk.output.gallery)):
         os.makedirs(os.path.dirname(dst), exist_ok=True)
-        tmp = dst + ".tmp"
-        shutil.copyfile(src, tmp)
-        os.replace(tmp, dst)
+        with atomic_path(dst) as tmp:
+            shutil.copyfile(src, tmp)
     with open(smk.input.block) as fh:
         block = fh.read().rstrip("\n")
     with open(smk.params.readme) as fh:

@@ -1,31 +1,16 @@
 """Reading and writing the studies' tables (CSV), summaries (JSON) and text.
 
-Every write goes through a temporary name and a rename, so a reader never
-sees half a file.
+Every write goes through :mod:`granular_gas.atomic` (a temporary name and a
+rename, signals deferred), so a reader never sees half a file.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 
 import pandas as pd
 
-
-def write_text(path, text):
-    """Write ``text`` to ``path`` atomically (temporary file, then rename)."""
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=os.path.basename(path) + ".", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+from ..atomic import write_text  # noqa: F401  (the one atomic writer; re-exported for the steps)
 
 
 def write_csv(table, path):
