@@ -1,0 +1,82 @@
+"""``snakemake --report`` as a newcomer meets it: the install has what it needs,
+the README says how to call it after the quick preset, and every caption
+renders without a docutils system message."""
+
+import copy
+import pathlib
+import re
+import warnings
+
+import pytest
+import yaml
+
+from conftest import ROOT, snakemake
+
+REPORT = ROOT / "workflow" / "report"
+# what docutils writes into the HTML when a caption does not parse
+# (for example |g| read as a substitution reference)
+SYSTEM_MESSAGE = re.compile(r"system-message|System Message|Docutils System Messages")
+
+
+def _merged(base, extra):
+    out = copy.deepcopy(base)
+    for key, value in extra.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def _configs():
+    default = yaml.safe_load((ROOT / "config.yaml").read_text())
+    quick = yaml.safe_load((ROOT / "workflow" / "presets" / "quick.yaml").read_text())
+    return {"default": default, "quick": _merged(default, quick)}
+
+
+def _render(path, config):
+    """A caption as Snakemake's report renders it: Jinja with ``snakemake.config``, then docutils."""
+    import jinja2
+    from docutils.core import publish_parts
+
+    class Snakemake:
+        pass
+
+    smk = Snakemake()
+    smk.config = config
+    text = jinja2.Template(path.read_text()).render(snakemake=smk)
+    # Snakemake's own call (publish_parts with docutils' default settings); no stderr noise here
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PendingDeprecationWarning)  # writer_name, as Snakemake calls it
+        return publish_parts(text, writer_name="html", settings_overrides={"warning_stream": False})["body"]
+
+
+@pytest.mark.parametrize("preset", ["default", "quick"])
+@pytest.mark.parametrize("caption", sorted(p.name for p in REPORT.glob("*.rst")))
+def test_caption_renders_without_a_docutils_message(caption, preset):
+    body = _render(REPORT / caption, _configs()[preset])
+    assert not SYSTEM_MESSAGE.search(body), f"{caption} ({preset} config) gives a docutils message:\n{body}"
+
+
+def test_the_workflow_extra_can_build_a_report():
+    """``snakemake --report`` needs pygments (snakemake's "reports" extra), which the
+    ``[workflow]`` install must bring, and so must ``[test]`` (it builds one)."""
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    for extra in ("workflow", "test"):
+        assert any(re.match(r"snakemake\[[^]]*\breports\b[^]]*\]", d) for d in extras[extra]), (extra, extras[extra])
+
+
+def test_readme_gives_the_report_command_of_each_preset():
+    text = (ROOT / "README.md").read_text()
+    assert "snakemake --report report.html" in text
+    # after the quick preset, the report must be asked for with the same configfile,
+    # or Snakemake looks for the default run's figures
+    assert "snakemake --configfile workflow/presets/quick.yaml --report" in text
+
+
+@pytest.mark.workflow
+def test_report_of_the_quick_preset_has_no_docutils_message(quick_workflow):
+    snakemake(quick_workflow, "--report", "report-quick.html", cores=False)
+    html = (quick_workflow / "report-quick.html").read_text(errors="replace")
+    for name in ("fig2_temperature", "molecular_chaos"):
+        assert name in html
+    found = SYSTEM_MESSAGE.search(html)
+    assert not found, html[max(0, found.start() - 500): found.end() + 500]
