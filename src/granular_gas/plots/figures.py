@@ -14,17 +14,37 @@ def _alpha_label(a):
     return f"α = {a:g}"
 
 
+def _outside_legend(ax, handles=None, **kw):
+    """A legend to the right of ``ax``, never over its data."""
+    kw = {"loc": "upper left", "bbox_to_anchor": (1.02, 1.0), "borderaxespad": 0.0, "frameon": False, **kw}
+    return ax.legend(handles=handles, **kw) if handles is not None else ax.legend(**kw)
+
+
 def temperature(curves, onsets, fits, outputs, log=False, style=None):
     """Figures 2 (T/T0 against tau) and 3 (ln T against tau, with the Haff fits).
 
     ``curves``: the haff study's temperature curves (one n, every alpha);
     bands are the seed-to-seed standard deviation; a cross marks each run's
     collapse onset.
+
+    Figure 2 has a log tau axis: a run cools over about 1/(1 - alpha^2)
+    collisions per grain, so on a linear axis alpha = 0.6 ... 0.8 are squeezed
+    into its first few per cent; on a log axis every alpha gets the same
+    width.  Its lower panel shows the seed-to-seed sd relative to the mean,
+    which on the T axis is thinner than the line.  Figure 3 keeps a linear
+    tau axis, where Haff's law is a straight line.
     """
+    from matplotlib.lines import Line2D
+
     alphas = sorted(curves["alpha"].unique())
-    fig, ax = figure(figsize=(5.2, 3.6))
     cols = colours(len(alphas), (style or {}).get("cmap", "viridis"))
     n = int(curves["n"].iloc[0])
+    seeds = int(curves["seeds"].iloc[0])
+    if log:
+        fig, ax = figure(figsize=(6.4, 3.8))
+        spread = None
+    else:
+        fig, (ax, spread) = figure(2, 1, figsize=(6.4, 4.6), sharex=True, gridspec_kw={"height_ratios": (3, 1.2)})
     for a, col in zip(alphas, cols):
         c = curves[curves["alpha"] == a]
         tau = c["tau"].values
@@ -32,11 +52,16 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
             y, sd = c["ln_T_rel_mean"].values, c["ln_T_sd"].values
         else:
             y, sd = c["T_rel_mean"].values, c["T_rel_sd"].values
-        ax.plot(tau, y, color=col, lw=1.3, label=_alpha_label(a))
-        ax.fill_between(tau, y - sd, y + sd, color=col, alpha=0.25, lw=0)
+            keep = tau > 0  # log axis
+            tau, y, sd = tau[keep], y[keep], sd[keep]
+        ax.plot(tau, y, color=col, lw=1.3, label=_alpha_label(a), zorder=2)
+        ax.fill_between(tau, y - sd, y + sd, color=col, alpha=0.3, lw=0, zorder=1)
         o = onsets[(onsets["alpha"] == a) & (onsets["n"] == n)]["collapse_tau"].values
         if o.size:
-            ax.plot(o, np.interp(o, tau, y), "x", color=col, ms=5, mew=1.2)
+            ax.plot(o, np.interp(o, tau, y), "x", color=col, ms=5, mew=1.2, zorder=4)
+        if spread is not None:
+            rel = np.where(y > 0, sd / np.where(y > 0, y, 1.0), np.nan)
+            spread.plot(tau, 100 * rel, color=col, lw=1.1)
         if log:
             ax.plot(tau, -(1 - a * a) * tau, ls=":", color=col, lw=0.9)
             if fits is not None:
@@ -44,45 +69,93 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
                 if len(row) and np.isfinite(row["two_gamma"].iloc[0]):
                     r = row.iloc[0]
                     t = np.linspace(r["window_tau_start"], r["window_tau_end"], 20)
-                    ax.plot(t, -r["two_gamma"] * t, color="k", lw=2.2, alpha=0.45, solid_capstyle="butt")
-    seeds = int(curves["seeds"].iloc[0])
+                    # the fitted line over its window: black-edged, in the alpha's colour, above the curves
+                    ax.plot(t, -r["two_gamma"] * t, color="k", lw=4.2, solid_capstyle="butt", zorder=3)
+                    ax.plot(t, -r["two_gamma"] * t, color=col, lw=2.0, solid_capstyle="butt", zorder=3)
+                    ax.plot(t[[0, -1]], -r["two_gamma"] * t[[0, -1]], "|", color="k", ms=9, mew=1.4, zorder=3)
+    handles, _ = ax.get_legend_handles_labels()
+    handles.append(Line2D([], [], ls="none", marker="x", color="0.3", ms=5, mew=1.2, label="collapse onset (a run)"))
     if log:
         lo = float(curves["ln_T_rel_mean"].min())
         ax.set_ylim(max(lo * 1.05, -12), 0.3)
+        ax.set_xlim(0, float(curves["tau"].max()))
         ax.set_ylabel("ln (T / T0)")
-        ax.set_title(f"Figure 3: ln T(τ); n = {n}, L = n, {seeds} seeds. dotted: Haff with k = 1; grey: fit window")
+        ax.set_title(f"Figure 3: ln T(τ); n = {n}, L = n, {seeds} seeds")
+        handles.append(Line2D([], [], ls=":", color="0.3", lw=0.9, label="Haff with k = 1"))
+        if fits is not None:
+            handles.append(Line2D([], [], color="0.5", lw=2.0, marker="|", ms=9, mec="k", mew=1.4,
+                                  path_effects=_edge(), label="fit over its window\n(slope: 2γ of figure 4)"))
+        ax.set_xlabel("τ = 2N/n (collisions per grain)")
     else:
+        ax.set_xscale("log")
         ax.set_ylabel("T / T0")
         ax.set_ylim(0, 1.02)
-        ax.set_title(f"Figure 2: T(τ), lin-lin; n = {n}, L = n, {seeds} seeds (band: ±1 sd)")
-    ax.set_xlabel("τ = 2N/n (collisions per grain)")
-    ax.set_xlim(0, float(curves["tau"].max()))
-    ax.legend(ncol=2, title="× collapse onset")
+        ax.set_title(f"Figure 2: T(τ) on a log τ axis; n = {n}, L = n, {seeds} seeds")
+        handles.append(mpatches_patch("0.6", "band: ±1 sd over seeds"))
+        spread.set_ylabel("sd / mean (%)")
+        spread.set_ylim(0, None)
+        spread.set_xlabel("τ = 2N/n (collisions per grain)")
+        positive = curves["tau"][curves["tau"] > 0]
+        ax.set_xlim(float(positive.min()), float(curves["tau"].max()))
+    _outside_legend(ax, handles)
     save(fig, outputs)
 
 
+def _edge():
+    import matplotlib.patheffects as pe
+
+    return [pe.Stroke(linewidth=4.2, foreground="k"), pe.Normal()]
+
+
+def mpatches_patch(colour, label):
+    import matplotlib.patches as mpatches
+
+    return mpatches.Patch(color=colour, alpha=0.5, lw=0, label=label)
+
+
 def haff_fit(fits, ktab, outputs, style=None):
-    """Figure 4: 2 gamma against alpha^2, one line per n, with the k regressions."""
-    fig, ax = figure(figsize=(5.2, 3.8))
+    """Figure 4: 2 gamma against alpha^2, one series per n, with the k regressions.
+
+    The series of all n lie on one another at this scale (2 gamma depends on
+    n by less than a per cent), so a lower panel shows 2 gamma / (1 - alpha^2)
+    (each point's own k) with its error bar; the series are offset sideways
+    by a fraction of the alpha^2 spacing so that each n is seen.
+    """
+    fig, (ax, low) = figure(2, 1, figsize=(6.8, 5.6), sharex=True, gridspec_kw={"height_ratios": (1.6, 1)})
     ns = sorted(fits["n"].unique())
     cols = colours(len(ns), (style or {}).get("cmap", "viridis"))
-    a2 = np.linspace(0, 1, 50)
-    for n, col in zip(ns, cols):
-        g = fits[fits["n"] == n]
+    lo = float((fits["alpha"] ** 2).min())
+    a2 = np.linspace(max(0, lo - 0.05), 1, 50)
+    a2s = np.sort((fits["alpha"] ** 2).unique())
+    step = float(np.min(np.diff(a2s))) if a2s.size > 1 else 0.05
+    width = 0.7 * step  # the n series share 70% of the smallest alpha^2 gap
+    for i, (n, col) in enumerate(zip(ns, cols)):
+        g = fits[fits["n"] == n].sort_values("alpha")
         kr = ktab[ktab["n"] == n].iloc[0]
-        ax.errorbar(g["alpha"] ** 2, g["two_gamma"], yerr=g["two_gamma_se"], fmt="o", ms=3.5, color=col, capsize=2,
-                    label=f"n = {n:,}: k = {kr['k']:.4f} ± {kr['k_se']:.4f}")
-        ax.plot(a2, kr["k"] * (1 - a2), color=col, lw=0.8)
+        dx = (i - (len(ns) - 1) / 2) * width / max(len(ns) - 1, 1)
+        x = g["alpha"].values ** 2 + dx
+        c = 1 - g["alpha"].values ** 2
+        ax.plot(x, g["two_gamma"], "o", ms=3.2, color=col, label=f"n = {n:,}: k = {kr['k']:.4f} ± {kr['k_se']:.4f}")
+        ax.plot(a2, kr["k"] * (1 - a2), color=col, lw=0.7)
+        low.errorbar(x, g["two_gamma"] / c, yerr=g["two_gamma_se"] / c, fmt="o", ms=2.6, color=col, capsize=1.8, elinewidth=0.9, mew=0.9)
     ax.plot(a2, K_GAUSSIAN * (1 - a2), "k--", lw=1, label=f"Haff, k = {K_GAUSSIAN:g}: 2γ = 1 − α²")
     ax.plot(a2, K_UNIFORM * (1 - a2), "k:", lw=1, label=f"molecular chaos, uniform start: k = {K_UNIFORM:g}")
-    ax.set_xlabel("α²")
+    low.axhline(K_GAUSSIAN, color="k", ls="--", lw=1)
+    low.axhline(K_UNIFORM, color="k", ls=":", lw=1)
     ax.set_ylabel("2γ  (fitted: ln T = ln T0 − 2γτ)")
-    lo = float((fits["alpha"] ** 2).min())
     ax.set_xlim(max(0, lo - 0.05), 1.0)
-    ax.set_ylim(0, None)
+    ax.set_ylim(0, 1.1 * float((fits["two_gamma"] + fits["two_gamma_se"]).max()))
+    kp = fits["two_gamma"] / (1 - fits["alpha"] ** 2)
+    ke = fits["two_gamma_se"] / (1 - fits["alpha"] ** 2)
+    top = max(K_GAUSSIAN, float((kp + ke).max()))
+    bottom = min(K_UNIFORM, float((kp - ke).min()))
+    pad = 0.08 * (top - bottom)
+    low.set_ylim(bottom - pad, top + pad)
+    low.set_ylabel("2γ / (1 − α²) ± se")
+    low.set_xlabel(f"α²  (series offset sideways by n, within ±{width / 2:.2g})")
     d0, d1 = float(fits["depth_start"].iloc[0]), float(fits["depth_end"].iloc[0])
     ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse")
-    ax.legend(fontsize=6.5)
+    _outside_legend(ax)
     save(fig, outputs)
 
 
@@ -104,8 +177,13 @@ def k_vs_n(ktab, outputs, style=None):
 
 
 def clusters(snapshot, table, run, outputs, regularization_note, style=None):
-    """Figure 6: gaps (top) and velocities (bottom) of every grain, clusters shaded."""
-    fig, (top, bottom) = figure(2, 1, figsize=(6.4, 4.6), sharex=True)
+    """Figure 6: gaps (top) and velocities (bottom) of every grain, clusters shaded.
+
+    Neighbouring clusters alternate in colour and are outlined, so that two
+    abutting clusters read as two; the legend sits outside the axes, clear of
+    the smallest gaps.
+    """
+    fig, (top, bottom) = figure(2, 1, figsize=(7.6, 4.6), sharex=True)
     x = snapshot["x"].values
     v = snapshot["v"].values
     gap = snapshot["gap_right"].values[:-1]  # the last grain has no right neighbour
@@ -115,57 +193,97 @@ def clusters(snapshot, table, run, outputs, regularization_note, style=None):
     rel = gap / mean_gap
     floor = 1e-12  # gaps inside a cluster can be as small as round-off; show them at a floor
     below = rel < floor
-    top.semilogy(idx[:-1][~below] + 0.5, rel[~below], ".", ms=1.6, color="0.2")
+    top.semilogy(idx[:-1][~below] + 0.5, rel[~below], ".", ms=1.6, color="0.2", zorder=3)
     if below.any():
-        top.semilogy(idx[:-1][below] + 0.5, np.full(below.sum(), floor), "v", ms=2.5, color="tab:red", label=f"gap < {floor:g} L/n ({below.sum()})")
-        top.legend(loc="lower right")
+        top.semilogy(idx[:-1][below] + 0.5, np.full(below.sum(), floor), "v", ms=2.5, color="tab:red", zorder=3,
+                     label=f"gap < {floor:g} L/n\n({below.sum()} gaps, drawn at {floor:g})")
     top.set_ylim(floor / 3, max(10.0, float(np.nanmax(rel)) * 3))
     top.set_ylabel("gap / (L/n)")
-    bottom.plot(idx, v / math.sqrt(np.mean(v**2)), ".", ms=1.6, color="0.2")
+    bottom.plot(idx, v / math.sqrt(np.mean(v**2)), ".", ms=1.6, color="0.2", zorder=3)
     bottom.axhline(0, color="k", lw=0.5)
     bottom.set_ylabel("v / √T")
     bottom.set_xlabel("grain index")
-    for _, row in table.iterrows():
+    shades = ("tab:orange", "tab:purple")
+    for k, (_, row) in enumerate(table.sort_values("first_grain").iterrows()):
+        colour = shades[k % 2]
         for ax in (top, bottom):
-            ax.axvspan(row["first_grain"], row["last_grain"], color="tab:orange", alpha=0.25, lw=0)
+            ax.axvspan(row["first_grain"], row["last_grain"], facecolor=colour, alpha=0.18, lw=0, zorder=1)
+            for edge in (row["first_grain"], row["last_grain"]):
+                ax.axvline(edge, color=colour, lw=0.7, alpha=0.9, zorder=2)
+    import matplotlib.patches as mpatches
+
+    handles, _ = top.get_legend_handles_labels()
+    handles.append(mpatches.Patch(facecolor=shades[0], alpha=0.35, edgecolor=shades[0], label="a cluster (neighbours\nalternate in colour)"))
+    _outside_legend(top, handles, fontsize=7)
     tau = float(snapshot["tau"].iloc[0])
     top.set_title(
         f"Figure 6: snapshot at τ = {tau:g}; n = {n}, L = {float(run['length']):g}, α = {float(run['alpha']):g}; "
-        f"{len(table)} clusters shaded\n{regularization_note}",
+        f"{len(table)} clusters\n{regularization_note}",
         fontsize=8,
     )
     save(fig, outputs)
 
 
 def velocity_distributions(distributions, run, outputs, regularization_note, style=None):
-    """Figure 7: distributions of v/sqrt(T) at several tau, with a Gaussian of the same variance."""
+    """Figure 7: distributions of v/sqrt(T) at several tau, with a Gaussian of the same variance.
+
+    One panel per tau on linear axes, and below them every tau on one log
+    axis, where the tails (wider or narrower than the Gaussian) show.
+    """
+    import matplotlib.pyplot as plt
+
+    from .style import RC
+
     taus = sorted(distributions["tau"].unique())
     k = len(taus)
     cols = 4 if k > 6 else max(k, 1)
     rows = int(math.ceil(k / cols))
-    fig, axes = figure(rows, cols, figsize=(1.9 * cols + 0.6, 1.7 * rows + 1.0), sharex=True, sharey=True, squeeze=False)
-    first_seeds = int(distributions[distributions["tau"] == taus[0]]["seeds"].iloc[0]) if k else 0
-    top = float(np.nanmax(distributions["density"].values)) if k else 1.0
-    for i, ax in enumerate(axes.flat):
-        if i >= k:
-            ax.set_visible(False)
-            continue
-        d = distributions[distributions["tau"] == taus[i]]
-        c = d["c"].values
-        ax.step(c, d["density"].values, where="mid", color=colours(1)[0], lw=1.1)
-        ax.plot(c, np.exp(-0.5 * c**2) / math.sqrt(2 * math.pi), "k--", lw=0.8)
-        seeds = int(d["seeds"].iloc[0])
-        ax.set_title(f"τ = {taus[i]:g}" + ("" if seeds == first_seeds else f" ({seeds} seeds)"))
-        ax.set_ylim(0, max(0.75, top * 1.05))
-    for ax in axes[-1]:
-        ax.set_xlabel("v / √T")
-    for ax in axes[:, 0]:
-        ax.set_ylabel("P")
-    height = 1.7 * rows + 1.0
+    with plt.rc_context(RC):  # axes take the shared look when they are made
+        fig = plt.figure(figsize=(2.0 * cols + 2.2, 1.55 * rows + 2.9), layout="constrained")
+        grid = fig.add_gridspec(rows + 1, cols, height_ratios=[1] * rows + [1.9])
+        first_seeds = int(distributions[distributions["tau"] == taus[0]]["seeds"].iloc[0]) if k else 0
+        gauss_peak = 1 / math.sqrt(2 * math.pi)
+        top = max(float(np.nanmax(distributions["density"].values)) if k else 0.0, gauss_peak)
+        first = None
+        panels = []
+        for i in range(rows * cols):
+            if i >= k:
+                continue
+            ax = fig.add_subplot(grid[i // cols, i % cols], sharex=first, sharey=first)
+            first = first or ax
+            panels.append(ax)
+            d = distributions[distributions["tau"] == taus[i]]
+            c = d["c"].values
+            ax.step(c, d["density"].values, where="mid", color=colours(1)[0], lw=1.1)
+            ax.plot(c, np.exp(-0.5 * c**2) / math.sqrt(2 * math.pi), "k--", lw=0.8)
+            seeds = int(d["seeds"].iloc[0])
+            ax.set_title(f"τ = {taus[i]:g}" + ("" if seeds == first_seeds else f" ({seeds} seeds)"), fontsize=8, pad=2)
+            ax.set_ylim(0, top * 1.08)
+            if i % cols:
+                ax.tick_params(labelleft=False)
+            else:
+                ax.set_ylabel("P")
+            if i < k - cols:
+                ax.tick_params(labelbottom=False)
+        tails = fig.add_subplot(grid[rows, :])
+        tcols = colours(k, (style or {}).get("cmap", "viridis"))
+        for tau, colour in zip(taus, tcols):
+            d = distributions[distributions["tau"] == tau]
+            dens = d["density"].values.astype(float)
+            tails.step(d["c"].values, np.where(dens > 0, dens, np.nan), where="mid", color=colour, lw=1.0, label=f"τ = {tau:g}")
+        cc = np.linspace(float(distributions["c"].min()), float(distributions["c"].max()), 300) if k else np.linspace(-4, 4, 300)
+        tails.plot(cc, np.exp(-0.5 * cc**2) / math.sqrt(2 * math.pi), "k--", lw=0.9, label="Gaussian")
+        tails.set_yscale("log")
+        positive = distributions["density"][distributions["density"] > 0]
+        if len(positive):
+            tails.set_ylim(0.5 * float(positive.min()), 2 * top)
+        tails.set_xlabel("v / √T")
+        tails.set_ylabel("P (log)")
+        tails.set_title("the tails: every τ on a log scale", fontsize=8, pad=2)
+        _outside_legend(tails, ncol=2 if k > 6 else 1, fontsize=7)
     fig.suptitle(
         f"Figure 7: velocity distributions; α = {float(run['alpha']):g}, n = {int(run['n'])}, "
         f"L = {float(run['length']):g}; dashed: Gaussian of the same variance\n{regularization_note}",
-        fontsize=8, y=1 - 0.05 / height, va="top",
+        fontsize=8,
     )
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / height))
     save(fig, outputs)

@@ -32,6 +32,11 @@ def colours(k, cmap="viridis"):
     return [m(0.1 + 0.75 * i / (k - 1)) for i in range(k)]
 
 
+# Set to a list to keep every saved figure open and appended to it (tests
+# inspect them: granular_gas.plots.checks); None closes each after saving.
+KEEP = None
+
+
 def figure(*args, **kw):
     with plt.rc_context(RC):
         return plt.subplots(*args, **kw)
@@ -53,4 +58,7 @@ def save(fig, paths):
             if os.path.exists(tmp):
                 os.remove(tmp)
             raise
-    plt.close(fig)
+    if KEEP is not None:
+        KEEP.append(fig)
+    else:
+        plt.close(fig)

@@ -1,0 +1,167 @@
+"""Every figure's layout: no legend over data, no colliding tick labels.
+
+Figures are built from tables the way the workflow's figures rule builds them
+(``study.plot(tables, outputs, style)``), kept open (``plots.style.KEEP``) and
+inspected with :mod:`granular_gas.plots.checks`: from the quick preset's
+tables (the session's ``quick_workflow``), and from synthetic tables the size
+of the default run's (7 n, 6 alpha) for figures 2-5, where curves and series
+crowd most.
+"""
+
+import ast
+import contextlib
+import pathlib
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import ROOT
+from granular_gas import studies
+from granular_gas.plots import checks, style
+from granular_gas.studies.tables import read_csv
+
+
+def smk_dict(name, path=ROOT / "workflow" / "rules" / "common.smk"):
+    """A literal dict of common.smk (TABLES, FIGURES): where each study's files live."""
+    lines = path.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(f"{name} = {{"))
+    end = next(i for i in range(start, len(lines)) if lines[i] == "}")
+    return ast.literal_eval("\n".join(lines[start: end + 1]).split("=", 1)[1])
+
+
+TABLES = smk_dict("TABLES")
+FIGURES = smk_dict("FIGURES")
+
+
+@contextlib.contextmanager
+def kept():
+    """Figures that plot functions save stay open, collected in a list."""
+    style.KEEP = []
+    try:
+        yield style.KEEP
+    finally:
+        for fig in style.KEEP:
+            plt.close(fig)
+        style.KEEP = None
+
+
+def build(study, tables, out):
+    """{figure key: Figure} of ``study`` drawn from ``tables``; PNGs under ``out``."""
+    outputs = {key: [out / f"{stem}.png"] for key, (stem, _, _) in FIGURES[study].items()}
+    with kept() as figs:
+        studies.module(study).plot(tables, outputs, {"cmap": "viridis"})
+        assert len(figs) == len(outputs), f"{study}: saved {len(figs)} figures, expected {len(outputs)}"
+        yield from zip(outputs, figs)
+
+
+def assert_clean(study, tables, out):
+    found = []
+    for key, fig in build(study, tables, out):
+        found += [f"{key}: {p}" for p in checks.problems(fig)]
+    assert not found, "\n".join(found)
+
+
+# -- the checks themselves ------------------------------------------------------
+def test_checks_see_a_legend_over_data_and_colliding_ticks():
+    fig, ax = style.figure()
+    x = np.linspace(0, 1, 50)
+    ax.plot(x, x, "o-", label="data")
+    ax.legend(loc="center", fontsize=20)
+    ax.set_xticks([0.5, 0.51], ["a long label", "another long one"])
+    found = checks.problems(fig)
+    plt.close(fig)
+    assert any("legend" in p and "covers" in p for p in found), found
+    assert any("tick labels" in p and "collide" in p for p in found), found
+
+
+def test_checks_pass_a_clean_figure():
+    fig, ax = style.figure()
+    x = np.linspace(0, 1, 50)
+    ax.plot(x, x, "o-", label="data")
+    ax.axhline(0.5, color="k", ls=":")  # a reference line is not data
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1))
+    found = checks.problems(fig)
+    plt.close(fig)
+    assert found == []
+
+
+# -- the figures, from the quick preset's tables --------------------------------
+@pytest.fixture(scope="module")
+def quick_tables(quick_workflow):
+    def tables(study):
+        return {name: read_csv(quick_workflow / "out" / "tables" / f"{stem}.csv") for name, stem in TABLES[study].items()}
+    return tables
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("study", [s for s in studies.STUDIES if s in FIGURES])
+def test_quick_figures_have_clean_layouts(study, quick_tables, tmp_path):
+    assert_clean(study, quick_tables(study), tmp_path)
+
+
+# -- figures 2-5 at the size of the default run (synthetic tables) ---------------
+def haff_tables(ns=(1000, 3000, 10_000, 30_000, 100_000, 300_000, 1_000_000), alphas=(0.6, 0.7, 0.8, 0.9, 0.95, 0.98), figure_n=10_000, seeds=3):
+    """Tables shaped like the haff study's, with k ~ 0.9 at every n and tau up to 8 Haff times."""
+    rng = np.random.default_rng(1)
+    fits, ks, curves, onsets = [], [], [], []
+    for n in ns:
+        for a in alphas:
+            c = 1 - a * a
+            k = 0.9 - 0.04 * a**4 + rng.normal(0, 0.002)
+            se = 0.02 * c / np.sqrt(n / 1000)
+            fits.append({"n": n, "alpha": a, "one_minus_alpha2": c, "seeds": seeds, "window_tau_start": 0.0, "window_tau_end": 1.1 / (k * c),
+                         "window_points": 40, "window_end_reason": "depth", "depth_start": 0.0, "depth_end": 1.0, "collapsed_seeds": 1 if a < 0.9 else 0,
+                         "earliest_collapse_tau": 4 / c if a < 0.9 else np.nan, "two_gamma": k * c, "two_gamma_se": se, "k_point": k, "status": "ok"})
+        ks.append({"n": n, "k": 0.89 + rng.normal(0, 0.003), "k_se": 0.002, "chi2_per_dof": 2.0, "alphas": len(alphas), "seeds_total": seeds * len(alphas),
+                   "slope_free": 0.89, "intercept_free": 0.0})
+    for a in alphas:
+        c = 1 - a * a
+        end = min(8 / c, 4.5 / c if a < 0.9 else 8 / c)
+        tau = np.linspace(0, end, 201)
+        ln_t = -0.9 * c * tau + 0.03 * c * c * tau**2 / 8
+        sd = 0.02 * np.sqrt(tau * c + 1e-9)
+        curves.append(pd.DataFrame({"n": figure_n, "alpha": a, "seeds": seeds, "tau": tau, "count": seeds, "ln_T_rel_mean": ln_t, "ln_T_sd": sd,
+                                    "T_rel_mean": np.exp(ln_t), "T_rel_sd": np.exp(ln_t) * sd}))
+        if a < 0.9:
+            onsets += [{"n": figure_n, "alpha": a, "seed": s, "collapse_tau": end * (0.9 + 0.05 * s)} for s in range(seeds)]
+    return {"fits": pd.DataFrame(fits), "k": pd.DataFrame(ks), "curves": pd.concat(curves, ignore_index=True),
+            "onsets": pd.DataFrame(onsets, columns=["n", "alpha", "seed", "collapse_tau"])}
+
+
+def test_paper_figures_at_the_default_size_have_clean_layouts(tmp_path):
+    assert_clean("haff", haff_tables(), tmp_path)
+
+
+def test_figure_4_separates_the_n_series(tmp_path):
+    """One series per n must be told apart: their points may not sit on one another."""
+    tables = haff_tables()
+    figs = dict(build("haff", tables, tmp_path))
+    fig = figs["fig4"]
+    fig.canvas.draw()
+    for ax in fig.axes:
+        centres = [np.round(c.get_offsets() if hasattr(c, "get_offsets") else c.get_xydata(), 9)
+                   for c in ax.lines if c.get_marker() not in ("None", None, "") and c.get_linestyle() in ("None", "none")]
+        if len(centres) < 2:
+            continue
+        points = np.concatenate(centres)
+        assert len(np.unique(points, axis=0)) == len(points), "two n series share points: dodge them"
+
+
+def many_taus(distributions, taus=(0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100)):
+    """The quick preset's distributions, relabelled to the default run's twelve tau."""
+    have = sorted(distributions["tau"].unique())
+    parts = []
+    for i, tau in enumerate(taus):
+        d = distributions[distributions["tau"] == have[min(i * len(have) // len(taus), len(have) - 1)]].copy()
+        d["tau"] = float(tau)
+        parts.append(d)
+    return pd.concat(parts, ignore_index=True)
+
+
+@pytest.mark.workflow
+def test_figure_7_with_twelve_tau_has_a_clean_layout(quick_tables, tmp_path):
+    tables = quick_tables("velocity")
+    tables["distributions"] = many_taus(tables["distributions"])
+    assert_clean("velocity", tables, tmp_path)
