@@ -43,36 +43,61 @@ def stiff_matrix(table, outputs):
     save(fig, outputs)
 
 
+def _below(ax, handles=None, ncol=1, **kw):
+    """A legend under ``ax`` (below its x label), never over its data."""
+    kw = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.2), "ncol": ncol, "frameon": False, "fontsize": 7, **kw}
+    return ax.legend(handles=handles, **kw) if handles is not None else ax.legend(**kw)
+
+
+def log_ticks(ax, axis="both"):
+    """Log axes labelled 1, 2, 5 x 10^k in plain numbers, minor ticks unlabelled
+    (matplotlib otherwise labels minor ticks of a short range: 3x10^0, 4x10^0 collide)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    for which in ("x", "y") if axis == "both" else (axis,):
+        a = ax.xaxis if which == "x" else ax.yaxis
+        lo, hi = (ax.get_xlim() if which == "x" else ax.get_ylim())
+        decades = np.log10(hi / lo) if lo > 0 and hi > 0 else 10
+        subs = (1.0, 2.0, 5.0) if decades < 2.5 else (1.0,)
+        a.set_major_locator(LogLocator(base=10, subs=subs))
+        a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        a.set_minor_formatter(NullFormatter())
+
+
 def numerics(table, outputs):
     """The engine's own error against wall time: energy ledger and, at alpha = 1, positions."""
-    fig, (left, right) = figure(1, 2, figsize=(8.0, 3.2))
+    from matplotlib.lines import Line2D
+
+    fig, (left, right) = figure(1, 2, figsize=(8.4, 3.9), layout="constrained")
+    eps = np.finfo(float).eps
     led = table[table["kind"] == "ledger"]
     for col, label, mk in (("energy_ledger_error", "ledger, whole run (units of T0)", "o"),
                            ("energy_ledger_epoch_error_max", "ledger, worst renormalisation epoch (units of its T)", "s"),
                            ("energy_sum_drift_max", "running energy sum against exact", "^")):
         y = np.maximum(led[col].astype(float).values, 1e-18)
         left.loglog(led["events"], y, mk + "-", ms=4, label=label)
-    left.axhline(np.finfo(float).eps, color="k", lw=0.6, ls=":", label="machine epsilon")
+    left.axhline(eps, color="k", lw=0.8, ls=":", label=f"machine epsilon ({eps:.1e})")
     left.set_xlabel("events")
     left.set_ylabel("relative error")
-    left.set_title(f"α = {led['alpha'].iloc[0]:g}, n = {int(led['n'].iloc[0])}, {led['boundary'].iloc[0]}: energy ledger")
-    left.legend(fontsize=6.5)
+    left.set_title(f"α = {led['alpha'].iloc[0]:g}, n = {int(led['n'].iloc[0])}, {led['boundary'].iloc[0]}: energy ledger", fontsize=8)
+    _below(left)
     el = table[table["kind"] == "elastic"]
     right.loglog(el["events"], np.maximum(el["position_error"].astype(float).values, 1e-18), "o-", ms=4, color=colours(1)[0],
                  label="max |x − x_exact| / (L/n)")
-    right.axhline(np.finfo(float).eps, color="k", lw=0.6, ls=":")
+    right.axhline(eps, color="k", lw=0.8, ls=":", label=f"machine epsilon ({eps:.1e})")
     right.set_xlabel("events")
     right.set_ylabel("position error (units of the mean gap)")
-    right.set_title(f"α = {el['alpha'].iloc[0]:g}, n = {int(el['n'].iloc[0])}, {el['boundary'].iloc[0]}: exact solution")
-    right.legend(fontsize=6.5)
-    fig.tight_layout()
+    right.set_title(f"α = {el['alpha'].iloc[0]:g}, n = {int(el['n'].iloc[0])}, {el['boundary'].iloc[0]}: exact solution", fontsize=8)
+    _below(right)
     save(fig, outputs)
 
 
 def regularization(table, curves, sizes, outputs):
     """Observables of figures 6 and 7 against t_c (TC) and delta (cutoff)."""
+    from matplotlib.lines import Line2D
+
     scenes = list(dict.fromkeys(table["scene"]))
-    fig, axes = figure(len(scenes), 3, figsize=(10.5, 3.0 * len(scenes)), squeeze=False)
+    fig, axes = figure(len(scenes), 3, figsize=(11.5, 4.3 * len(scenes)), squeeze=False, layout="constrained")
     for i, scene in enumerate(scenes):
         t = table[table["scene"] == scene]
         ax = axes[i, 0]
@@ -86,7 +111,7 @@ def regularization(table, curves, sizes, outputs):
         ax.set_xlabel("τ")
         ax.set_ylabel("ln(T/T0), mean over seeds")
         ax.set_title(f"{scene}: ln T(τ)")
-        ax.legend(fontsize=5.5, ncol=2)
+        _below(ax, ncol=2)
         ax = axes[i, 1]
         if scene in sizes and len(sizes[scene]):
             for model, ls in (("tc", "-"), ("cutoff", "--")):
@@ -98,67 +123,93 @@ def regularization(table, curves, sizes, outputs):
                     if s.size:
                         ax.step(s, 1 - np.arange(s.size) / s.size, ls, where="post", color=c, lw=1)
             ax.set_xscale("log")
+            log_ticks(ax, "x")
             ax.set_xlabel("cluster size (grains)")
             ax.set_ylabel("fraction of clusters ≥ size")
-            ax.set_title(f"{scene}: cluster sizes at the end")
+            ax.set_title(f"{scene}: cluster sizes at the end (colours as ln T)")
         else:
             kcols = [c for c in t.columns if c.startswith("kurtosis_tau") and not c.endswith("_se")]
+            kc_colours = colours(len(kcols), "tab10") if kcols else []
             for model, mk in (("tc", "o-"), ("cutoff", "s--")):
                 s = t[t["model"] == model].sort_values("parameter")
-                for kc in kcols:
-                    ax.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=3, capsize=2, label=f"{model}: {kc.replace('kurtosis_tau', 'kurtosis at τ = ')}")
-            ax.axhline(3, color="k", lw=0.6, ls=":")
+                for kc, colour in zip(kcols, kc_colours):
+                    ax.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=4, capsize=2, color=colour,
+                                mfc="white" if model == "cutoff" else colour,
+                                label=f"{model}: {kc.replace('kurtosis_tau', 'kurtosis at τ = ')}")
+            ax.axhline(3, color="k", lw=0.6, ls=":", label="Gaussian: 3")
             ax.set_xscale("log")
             ax.set_xlabel("t_c (TC) or δ (cutoff)")
             ax.set_ylabel("<c⁴>/<c²>²")
             ax.set_title(f"{scene}: velocity distribution")
-            ax.legend(fontsize=5.5)
+            _below(ax, ncol=2)
         ax = axes[i, 2]
-        for model, mk in (("tc", "o-"), ("cutoff", "s--")):
+        ax2 = ax.twinx()
+        handles = []
+        for model, mk, colour in (("tc", "o-", "tab:blue"), ("cutoff", "s--", "tab:orange")):
             s = t[t["model"] == model].sort_values("parameter")
-            ax.errorbar(s["parameter"], s["final_ln_T_rel"], yerr=s["final_ln_T_rel_se"], fmt=mk, ms=3, capsize=2, label=f"{model}: final ln(T/T0)")
+            h = ax.errorbar(s["parameter"], s["final_ln_T_rel"], yerr=s["final_ln_T_rel_se"], fmt=mk, ms=4, capsize=2, color=colour,
+                            label=f"{model}: final ln(T/T0) ± se")
+            handles.append(h)
+            ax2.semilogx(s["parameter"], 100 * s["regularized_fraction"], mk[0] + ":", color=colour, alpha=0.45, ms=3)
             bad = s[s["reached_tau_end"] < s["seeds"]]
             if len(bad):
-                ax.plot(bad["parameter"], np.full(len(bad), ax.get_ylim()[0]), "x", color="r", ms=6, label=f"{model}: some seeds collapsed")
+                # at the foot of the axes, whatever its limits: the value is missing, not small
+                ax.plot(bad["parameter"], np.full(len(bad), 0.04), "x", color="tab:red", ms=7, mew=1.6, clip_on=False,
+                        transform=ax.get_xaxis_transform(), zorder=5)
+        if (t["reached_tau_end"] < t["seeds"]).any():
+            handles.append(Line2D([], [], ls="none", marker="x", color="tab:red", ms=7, mew=1.6, label="some seeds collapsed (value missing)"))
+        handles.append(Line2D([], [], ls=":", marker="o", color="0.5", alpha=0.6, ms=3, label="% collisions made elastic (right axis)"))
         ax.set_xscale("log")
         ax.set_xlabel("t_c (TC) or δ (cutoff)")
         ax.set_ylabel("final ln(T/T0)")
-        ax2 = ax.twinx()
-        for model, mk in (("tc", "^:"), ("cutoff", "v:")):
-            s = t[t["model"] == model].sort_values("parameter")
-            ax2.semilogx(s["parameter"], 100 * s["regularized_fraction"], mk, color="0.45", ms=3)
-        ax2.set_ylabel("% collisions made elastic (grey)", color="0.35")
+        ax2.set_ylabel("% collisions made elastic (faint)", color="0.35")
         ax.set_title(f"{scene}: end state")
-        ax.legend(fontsize=5.5, loc="lower left")
-    fig.tight_layout()
+        _below(ax, handles)
     save(fig, outputs)
 
 
 def error_vs_cpu(gamma, k, outputs):
-    """Statistical error (and deviation from theory) against CPU seconds, log-log."""
-    fig, (left, right) = figure(1, 2, figsize=(9.0, 3.5))
+    """Statistical error (and deviation from theory) against CPU seconds, log-log.
+
+    Colour: n (and line style: the start); symbol: what is plotted (o the
+    standard error from S seeds, a line the error expected from the scatter
+    of all seeds, x the deviation from kinetic theory).
+    """
+    from matplotlib.lines import Line2D
+
+    fig, (left, right) = figure(1, 2, figsize=(10.0, 4.6), layout="constrained")
     for start, ls in (("uniform", "-"), ("gaussian", "--")):
         g = gamma[gamma["start"] == start]
         ns = sorted(g["n"].unique())
         for n, c in zip(ns, colours(len(ns))):
             s = g[g["n"] == n].sort_values("seeds")
-            left.loglog(s["cpu_s"], s["expected_relative_se"], ls, color=c, lw=1, label=f"{start}, n = {n:,}")
-            left.loglog(s["cpu_s"], s["relative_se"], "o", color=c, ms=3)
-            left.loglog(s["cpu_s"], np.maximum(s["relative_deviation"], 1e-6), "x", color=c, ms=4)
-    left.set_xlabel("CPU seconds of the runs used (benchmark records)")
+            left.loglog(s["cpu_s"], s["expected_relative_se"], ls, color=c, lw=1.2, label=f"{start}, n = {n:,}")
+            left.loglog(s["cpu_s"], s["relative_se"], "o", color=c, ms=4)
+            left.loglog(s["cpu_s"], np.maximum(s["relative_deviation"], 1e-6), "x", color=c, ms=5)
     alphas = ", ".join(f"{a:g}" for a in sorted(gamma["alpha"].unique()))
-    left.set_ylabel(f"relative error of 2γ at α = {alphas}")
-    left.set_title("2γ: standard error from S seeds (o) and expected from the scatter of all\n(lines: solid uniform, dashed Gaussian); × |2γ / (k_theory (1 − α²)) − 1|", fontsize=8)
-    left.legend(fontsize=5.5, ncol=2)
+    left.set_xlabel("CPU seconds of the runs used")
+    left.set_ylabel(f"relative error of 2γ (α = {alphas})")
+    left.set_title("2γ: how its error falls with the CPU time spent", fontsize=8)
     ns = sorted(k["n"].unique())
     for n, c in zip(ns, colours(len(ns))):
         s = k[k["n"] == n].sort_values("seeds")
-        right.loglog(s["cpu_s"], s["expected_k_se"], "-", color=c, lw=1, label=f"n = {n:,}")
-        right.loglog(s["cpu_s"], s["k_se"], "o", color=c, ms=3)
-        right.loglog(s["cpu_s"], np.maximum(s["deviation"], 1e-6), "x", color=c, ms=4)
-    right.set_xlabel("CPU seconds of the runs used (benchmark records)")
+        right.loglog(s["cpu_s"], s["expected_k_se"], "-", color=c, lw=1.2, label=f"n = {n:,}")
+        right.loglog(s["cpu_s"], s["k_se"], "o", color=c, ms=4)
+        right.loglog(s["cpu_s"], np.maximum(s["deviation"], 1e-6), "x", color=c, ms=5)
+    right.set_xlabel("CPU seconds of the runs used")
     right.set_ylabel("error of k")
-    right.set_title(f"k: standard error (o), expected (lines); × |k − {float(k['k_theory'].iloc[0]):g}|", fontsize=8)
-    right.legend(fontsize=6)
-    fig.tight_layout()
+    right.set_title("k: how its error falls with the CPU time spent", fontsize=8)
+    for ax in (left, right):
+        log_ticks(ax)
+    kt = float(k["k_theory"].iloc[0])
+
+    def symbols(theory):
+        return [Line2D([], [], ls="none", marker="o", color="0.3", ms=4, label="standard error from S seeds"),
+                Line2D([], [], color="0.3", lw=1.2, label="expected from the scatter of all seeds"),
+                Line2D([], [], ls="none", marker="x", color="0.3", ms=5, label=f"deviation from kinetic theory, {theory}")]
+
+    for ax, theory, title in ((left, "|2γ / (k_theory (1 − α²)) − 1|", "colour: n; solid: uniform start, dashed: Gaussian"),
+                              (right, f"|k − {kt:g}|", "colour: n (uniform start)")):
+        handles, _ = ax.get_legend_handles_labels()
+        _below(ax, handles + symbols(theory), ncol=2, title=title, title_fontsize=7)
     save(fig, outputs)
