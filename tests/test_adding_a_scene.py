@@ -1,0 +1,84 @@
+"""docs/adding-a-scene.md, done exactly as it says, on a scratch copy of the
+quick workflow after its run: the page's config file, its dry run (only the new
+ensemble's jobs and the haff scene's), its real run, and the way back."""
+
+import re
+import shutil
+
+import pytest
+import yaml
+
+from conftest import ROOT, snakemake
+from granular_gas.studies.tables import read_csv
+
+pytestmark = pytest.mark.workflow
+
+PAGE = ROOT / "docs" / "adding-a-scene.md"
+SIMULATION_RULES = {"warm_up", "simulate", "series", "stiff_group", "numerics"}
+OTHER_SCENES = {"clusters", "velocity", "k_windows", "chaos", "late", "shape", "regularization", "stiff", "numerics", "cost"}
+
+
+def page_blocks(kind):
+    return re.findall(rf"```{kind}\n(.*?)```", PAGE.read_text(), re.S)
+
+
+def jobs(proc):
+    out = proc.stdout
+    if "Nothing to be done" in out:
+        return {}
+    table = out.split("Job stats:")[1].split("total")[0]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}
+
+
+@pytest.fixture(scope="module")
+def scratch(quick_workflow, tmp_path_factory):
+    """A copy of the finished quick workflow (results, metadata, numba cache) with the page's file."""
+    wd = tmp_path_factory.mktemp("scene") / "wf"
+    shutil.copytree(quick_workflow, wd, symlinks=True, ignore=shutil.ignore_patterns("report*.html"))
+    (wd / "my-scene.yaml").write_text(page_blocks("yaml")[0])
+    return wd
+
+
+def test_the_page_shows_the_commands_the_test_runs():
+    commands = "\n".join(page_blocks("bash"))
+    assert "snakemake -n --configfile workflow/presets/quick.yaml my-scene.yaml" in commands
+    assert "snakemake --cores all --configfile workflow/presets/quick.yaml my-scene.yaml" in commands
+    assert "--configfile workflow/presets/quick.yaml my-scene.yaml --report" in commands
+
+
+def test_the_scene_file_is_what_the_page_says(scratch):
+    scene = yaml.safe_load((scratch / "my-scene.yaml").read_text())
+    assert scene["haff_fit"]["ensemble"] == "haff_dense" == scene["figures"]["temperature"]["ensemble"]
+    assert scene["ensembles"]["haff_dense"]["alpha"] == [0.85, 0.9, 0.93, 0.96]
+
+
+def test_dry_run_plans_only_the_new_ensemble_and_the_haff_scene(scratch):
+    planned = jobs(snakemake(scratch, "--configfile", "quick.yaml", "my-scene.yaml", "-n"))
+    ens = yaml.safe_load((scratch / "my-scene.yaml").read_text())["ensembles"]["haff_dense"]
+    points = len(ens["alpha"]) * len(ens["n"])
+    assert planned.get("simulate") == points * 2, planned  # 2 seeds per (n, alpha), as the page says
+    assert planned.get("series") == points, planned
+    assert planned.get("haff") == 1 and planned.get("haff_figures") == 1, planned
+    assert "warm_up" not in planned, planned
+    assert not OTHER_SCENES & set(planned), planned
+    assert not {f"{s}_figures" for s in OTHER_SCENES} & set(planned), planned
+
+
+def test_real_run_redraws_figures_2_to_5_from_the_new_alphas(scratch):
+    before = {f: (scratch / "out" / "figures" / f).stat().st_mtime_ns for f in ("fig2_temperature.png", "fig6_clusters.png")}
+    snakemake(scratch, "--configfile", "quick.yaml", "my-scene.yaml")
+    curves = read_csv(scratch / "out" / "tables" / "temperature_curves.csv")
+    assert sorted(curves["alpha"].unique()) == [0.85, 0.9, 0.93, 0.96]
+    assert sorted(read_csv(scratch / "out" / "tables" / "haff_fits.csv")["alpha"].unique()) == [0.85, 0.9, 0.93, 0.96]
+    assert len(list((scratch / "out" / "runs" / "haff_dense").rglob("*.nc"))) == 8
+    assert (scratch / "out" / "figures" / "fig2_temperature.png").stat().st_mtime_ns > before["fig2_temperature.png"]
+    assert (scratch / "out" / "figures" / "fig6_clusters.png").stat().st_mtime_ns == before["fig6_clusters.png"]
+    # a second run with the same files does nothing
+    assert jobs(snakemake(scratch, "--configfile", "quick.yaml", "my-scene.yaml", "-n")) == {}
+
+
+def test_going_back_reruns_no_simulation(scratch):
+    planned = jobs(snakemake(scratch, "-n"))
+    assert planned.get("haff") == 1 and planned.get("haff_figures") == 1, planned
+    assert not SIMULATION_RULES & set(planned), planned
+    assert not OTHER_SCENES & set(planned), planned
