@@ -74,7 +74,8 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
                     ax.plot(t, -r["two_gamma"] * t, color=col, lw=2.0, solid_capstyle="butt", zorder=3)
                     ax.plot(t[[0, -1]], -r["two_gamma"] * t[[0, -1]], "|", color="k", ms=9, mew=1.4, zorder=3)
     handles, _ = ax.get_legend_handles_labels()
-    handles.append(Line2D([], [], ls="none", marker="x", color="0.3", ms=5, mew=1.2, label="collapse onset (a run)"))
+    if len(onsets[onsets["n"] == n]):
+        handles.append(Line2D([], [], ls="none", marker="x", color="0.3", ms=5, mew=1.2, label="collapse onset (a run)"))
     if log:
         lo = float(curves["ln_T_rel_mean"].min())
         ax.set_ylim(max(lo * 1.05, -12), 0.3)
@@ -91,7 +92,7 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
         ax.set_ylabel("T / T0")
         ax.set_ylim(0, 1.02)
         ax.set_title(f"Figure 2: T(τ) on a log τ axis; n = {n}, L = n, {seeds} seeds")
-        handles.append(mpatches_patch("0.6", "band: ±1 sd over seeds"))
+        handles.append(_band_patch("0.6", "band: ±1 sd over seeds"))
         spread.set_ylabel("sd / mean (%)")
         spread.set_ylim(0, None)
         spread.set_xlabel("τ = 2N/n (collisions per grain)")
@@ -107,7 +108,7 @@ def _edge():
     return [pe.Stroke(linewidth=4.2, foreground="k"), pe.Normal()]
 
 
-def mpatches_patch(colour, label):
+def _band_patch(colour, label):
     import matplotlib.patches as mpatches
 
     return mpatches.Patch(color=colour, alpha=0.5, lw=0, label=label)
