@@ -10,7 +10,6 @@ crowd most.
 
 import ast
 import contextlib
-import pathlib
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -103,31 +102,15 @@ def test_quick_figures_have_clean_layouts(study, quick_tables, tmp_path):
 
 # -- figures 2-5 at the size of the default run (synthetic tables) ---------------
 def haff_tables(ns=(1000, 3000, 10_000, 30_000, 100_000, 300_000, 1_000_000), alphas=(0.6, 0.7, 0.8, 0.9, 0.95, 0.98), figure_n=10_000, seeds=3):
-    """Tables shaped like the haff study's, with k ~ 0.9 at every n and tau up to 8 Haff times."""
+    """The haff study's own tables at the size of the default run, from synthetic runs (k ~ 0.9, noisy, 8 Haff times)."""
+    from granular_gas.analysis.ensemble import temperature_series
+    from granular_gas.studies import haff
+    from synthetic import haff_runs
+
     rng = np.random.default_rng(1)
-    fits, ks, curves, onsets = [], [], [], []
-    for n in ns:
-        for a in alphas:
-            c = 1 - a * a
-            k = 0.9 - 0.04 * a**4 + rng.normal(0, 0.002)
-            se = 0.02 * c / np.sqrt(n / 1000)
-            fits.append({"n": n, "alpha": a, "one_minus_alpha2": c, "seeds": seeds, "window_tau_start": 0.0, "window_tau_end": 1.1 / (k * c),
-                         "window_points": 40, "window_end_reason": "depth", "depth_start": 0.0, "depth_end": 1.0, "collapsed_seeds": 1 if a < 0.9 else 0,
-                         "earliest_collapse_tau": 4 / c if a < 0.9 else np.nan, "two_gamma": k * c, "two_gamma_se": se, "k_point": k, "status": "ok"})
-        ks.append({"n": n, "k": 0.89 + rng.normal(0, 0.003), "k_se": 0.002, "chi2_per_dof": 2.0, "alphas": len(alphas), "seeds_total": seeds * len(alphas),
-                   "slope_free": 0.89, "intercept_free": 0.0})
-    for a in alphas:
-        c = 1 - a * a
-        end = min(8 / c, 4.5 / c if a < 0.9 else 8 / c)
-        tau = np.linspace(0, end, 201)
-        ln_t = -0.9 * c * tau + 0.03 * c * c * tau**2 / 8
-        sd = 0.02 * np.sqrt(tau * c + 1e-9)
-        curves.append(pd.DataFrame({"n": figure_n, "alpha": a, "seeds": seeds, "tau": tau, "count": seeds, "ln_T_rel_mean": ln_t, "ln_T_sd": sd,
-                                    "T_rel_mean": np.exp(ln_t), "T_rel_sd": np.exp(ln_t) * sd}))
-        if a < 0.9:
-            onsets += [{"n": figure_n, "alpha": a, "seed": s, "collapse_tau": end * (0.9 + 0.05 * s)} for s in range(seeds)]
-    return {"fits": pd.DataFrame(fits), "k": pd.DataFrame(ks), "curves": pd.concat(curves, ignore_index=True),
-            "onsets": pd.DataFrame(onsets, columns=["n", "alpha", "seed", "collapse_tau"])}
+    series = [temperature_series(haff_runs(n, a, range(seeds), k=0.9 - 0.04 * a**4, noise=0.02 / np.sqrt(n / 1000), tau_end=8 / (1 - a * a), rng=rng))
+              for n in ns for a in alphas]
+    return haff.compute({"series": series}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=figure_n)
 
 
 def test_paper_figures_at_the_default_size_have_clean_layouts(tmp_path):

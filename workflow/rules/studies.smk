@@ -6,6 +6,7 @@
 rule haff:
     input:
         series=ensemble_series(config["haff_fit"]["ensemble"]),
+        figure_series=ensemble_series(config["figures"]["temperature"]["ensemble"], config["figures"]["temperature"]["n"]),
     output:
         **table_outputs("haff"),
     log:

@@ -66,7 +66,6 @@ def log_ticks(ax, axis="both"):
 
 def numerics(table, outputs):
     """The engine's own error against wall time: energy ledger and, at alpha = 1, positions."""
-    from matplotlib.lines import Line2D
 
     fig, (left, right) = figure(1, 2, figsize=(8.4, 3.9), layout="constrained")
     eps = np.finfo(float).eps
@@ -165,51 +164,4 @@ def regularization(table, curves, sizes, outputs):
         ax2.set_ylabel("% collisions made elastic (faint)", color="0.35")
         ax.set_title(f"{scene}: end state")
         _below(ax, handles)
-    save(fig, outputs)
-
-
-def error_vs_cpu(gamma, k, outputs):
-    """Statistical error (and deviation from theory) against CPU seconds, log-log.
-
-    Colour: n (and line style: the start); symbol: what is plotted (o the
-    standard error from S seeds, a line the error expected from the scatter
-    of all seeds, x the deviation from kinetic theory).
-    """
-    from matplotlib.lines import Line2D
-
-    fig, (left, right) = figure(1, 2, figsize=(10.0, 4.6), layout="constrained")
-    for start, ls in (("uniform", "-"), ("gaussian", "--")):
-        g = gamma[gamma["start"] == start]
-        ns = sorted(g["n"].unique())
-        for n, c in zip(ns, colours(len(ns))):
-            s = g[g["n"] == n].sort_values("seeds")
-            left.loglog(s["cpu_s"], s["expected_relative_se"], ls, color=c, lw=1.2, label=f"{start}, n = {n:,}")
-            left.loglog(s["cpu_s"], s["relative_se"], "o", color=c, ms=4)
-            left.loglog(s["cpu_s"], np.maximum(s["relative_deviation"], 1e-6), "x", color=c, ms=5)
-    alphas = ", ".join(f"{a:g}" for a in sorted(gamma["alpha"].unique()))
-    left.set_xlabel("CPU seconds of the runs used")
-    left.set_ylabel(f"relative error of 2γ (α = {alphas})")
-    left.set_title("2γ: how its error falls with the CPU time spent", fontsize=8)
-    ns = sorted(k["n"].unique())
-    for n, c in zip(ns, colours(len(ns))):
-        s = k[k["n"] == n].sort_values("seeds")
-        right.loglog(s["cpu_s"], s["expected_k_se"], "-", color=c, lw=1.2, label=f"n = {n:,}")
-        right.loglog(s["cpu_s"], s["k_se"], "o", color=c, ms=4)
-        right.loglog(s["cpu_s"], np.maximum(s["deviation"], 1e-6), "x", color=c, ms=5)
-    right.set_xlabel("CPU seconds of the runs used")
-    right.set_ylabel("error of k")
-    right.set_title("k: how its error falls with the CPU time spent", fontsize=8)
-    for ax in (left, right):
-        log_ticks(ax)
-    kt = float(k["k_theory"].iloc[0])
-
-    def symbols(theory):
-        return [Line2D([], [], ls="none", marker="o", color="0.3", ms=4, label="standard error from S seeds"),
-                Line2D([], [], color="0.3", lw=1.2, label="expected from the scatter of all seeds"),
-                Line2D([], [], ls="none", marker="x", color="0.3", ms=5, label=f"deviation from kinetic theory, {theory}")]
-
-    for ax, theory, title in ((left, "|2γ / (k_theory (1 − α²)) − 1|", "colour: n; solid: uniform start, dashed: Gaussian"),
-                              (right, f"|k − {kt:g}|", "colour: n (uniform start)")):
-        handles, _ = ax.get_legend_handles_labels()
-        _below(ax, handles + symbols(theory), ncol=2, title=title, title_fontsize=7)
     save(fig, outputs)

@@ -160,23 +160,6 @@ def haff_fit(fits, ktab, outputs, style=None):
     save(fig, outputs)
 
 
-def k_vs_n(ktab, outputs, style=None):
-    """Figure 5: k against n with error bars and the kinetic-theory lines."""
-    fig, ax = figure(figsize=(5.2, 3.4))
-    ax.errorbar(ktab["n"], ktab["k"], yerr=ktab["k_se"], fmt="o-", color=colours(1)[0], ms=4, capsize=3, label="this work (fit of 2γ vs 1 − α²)")
-    ax.axhline(K_GAUSSIAN, color="k", ls="--", lw=1, label=f"Haff / Gaussian start: k = {K_GAUSSIAN:g}")
-    ax.axhline(K_UNIFORM, color="k", ls=":", lw=1, label=f"molecular chaos, uniform start: k = {K_UNIFORM:g}")
-    ax.set_xscale("log")
-    ax.set_xlabel("n (grains)")
-    ax.set_ylabel("k")
-    lo = min(0.85, float((ktab["k"] - 3 * ktab["k_se"]).min()))
-    hi = max(1.02, float((ktab["k"] + 3 * ktab["k_se"]).max()))
-    ax.set_ylim(lo, hi)
-    ax.set_title("Figure 5: slope k of 2γ against 1 − α², against n")
-    ax.legend()
-    save(fig, outputs)
-
-
 def clusters(snapshot, table, run, outputs, regularization_note, style=None):
     """Figure 6: gaps (top) and velocities (bottom) of every grain, clusters shaded.
 

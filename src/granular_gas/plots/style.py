@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import os
-import tempfile
 
 import matplotlib
+
+from ..atomic import atomic_path
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -47,17 +48,10 @@ def save(fig, paths):
     for path in paths:
         path = os.fspath(path)
         os.makedirs(os.path.dirname(os.path.abspath(path)) or ".", exist_ok=True)
-        root, ext = os.path.splitext(path)
-        fd, tmp = tempfile.mkstemp(prefix=os.path.basename(root) + ".", suffix=ext, dir=os.path.dirname(os.path.abspath(path)))
-        os.close(fd)
-        try:
-            with plt.rc_context(RC):
-                fig.savefig(tmp, bbox_inches="tight", metadata={"CreationDate": None} if ext == ".pdf" else None)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.remove(tmp)
-            raise
+        ext = os.path.splitext(path)[1]
+        # fixed metadata: the same figure gives the same bytes (a fresh run leaves the gallery unchanged)
+        with atomic_path(path) as tmp, plt.rc_context(RC):
+            fig.savefig(tmp, format=ext[1:], bbox_inches="tight", metadata={"CreationDate": None} if ext == ".pdf" else None)
     if KEEP is not None:
         KEEP.append(fig)
     else:

@@ -24,7 +24,9 @@ FREE_EXPONENT_DOF = 20
 
 
 def load(inputs):
-    return {"series": [open_run(p) for p in inputs["series"]]}
+    """``series``: the fitted ensemble; ``figure_series``: the series figures 2 and 3 show (one n)."""
+    return {"series": [open_run(p) for p in inputs["series"]],
+            "figure_series": [open_run(p) for p in inputs.get("figure_series", [])]}
 
 
 def point_fits(series, depth, collapse_margin, min_points):
@@ -59,7 +61,7 @@ def compute(data, depth, collapse_margin, min_points, figure_n):
     growth, pooled = k_growth(fits)
     if pooled:
         growth = pd.concat([growth, pd.DataFrame([pooled])], ignore_index=True)
-    shown = [s for s in series if int(s.attrs["n"]) == int(figure_n)]
+    shown = data.get("figure_series") or [s for s in series if int(s.attrs["n"]) == int(figure_n)]
     return {
         "fits": fits,
         "k_model": k_model,
