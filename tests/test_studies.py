@@ -286,3 +286,20 @@ def test_calibration_scene_runs_the_whole_estimator_on_replicates():
     assert len(per) >= 8 and (per["R"] == 4).all() and np.isfinite(per["ratio"]).all()
     s = calibration.summarise(tables)
     assert s["replicates"] == 4 and "4 independent replicate ensembles" in calibration.render(s)
+
+
+def test_haff_with_one_n_has_no_growth_and_still_plots(tmp_path):
+    from granular_gas.studies.tables import read_csv, write_csv
+
+    series = haff_series([1000], [0.8, 0.9], noise=1e-3)
+    tables = haff.compute({"series": series}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=1000)
+    assert tables["k_growth"].empty and "slope" in tables["k_growth"].columns
+    # through the files, as the workflow passes them
+    for name, t in tables.items():
+        write_csv(t, tmp_path / f"{name}.csv")
+    back = {name: read_csv(tmp_path / f"{name}.csv") for name in tables}
+    s = haff.summarise(back)
+    assert s["growth"] == [] and s["pooled_growth"] is None and "Does k grow" not in haff.render(s)
+    outputs = {key: [tmp_path / f"{key}.png"] for key in ("fig2", "fig3", "fig4", "fig5")}
+    haff.plot(back, outputs, {})
+    assert all(p[0].stat().st_size > 1000 for p in outputs.values())

@@ -17,11 +17,11 @@ def k_alpha_vs_n(fits, growth, old, outputs, style=None):
     ns = np.sort(fits["n"].unique())
     # offset the alphas a little in n so that their error bars do not hide each other
     spread = np.linspace(-0.04, 0.04, len(alphas)) if len(alphas) > 1 else [0.0]
-    per_alpha = growth[growth["alpha"] != "pooled"]
+    per_alpha = growth[growth["alpha"].astype(str) != "pooled"] if len(growth) else growth
     for a, col, d in zip(alphas, cols, spread):
         g = fits[fits["alpha"] == a].sort_values("n")
         ax.errorbar(g["n"] * 10**d, g["k_alpha"], yerr=g["k_alpha_se"], fmt="o", ms=3.5, color=col, capsize=2, lw=1, label=f"α = {a:g}")
-        row = per_alpha[per_alpha["alpha"].astype(float) == a]
+        row = per_alpha[per_alpha["alpha"].astype(float) == a] if len(per_alpha) else per_alpha
         if len(row):
             r = row.iloc[0]
             x = np.log10(ns)
@@ -33,7 +33,7 @@ def k_alpha_vs_n(fits, growth, old, outputs, style=None):
     ax.set_xscale("log")
     ax.set_xlabel("n (grains)")
     ax.set_ylabel("k_α = 2γ / (1 − α²)")
-    pooled = growth[growth["alpha"] == "pooled"]
+    pooled = growth[growth["alpha"].astype(str) == "pooled"] if len(growth) else growth
     title = "Figure 5: k_α against n (± calibrated se; lines: weighted fit in log₁₀ n)"
     if len(pooled):
         p = pooled.iloc[0]

@@ -61,6 +61,9 @@ def compute(data, depth, collapse_margin, min_points, figure_n):
     growth, pooled = k_growth(fits)
     if pooled:
         growth = pd.concat([growth, pd.DataFrame([pooled])], ignore_index=True)
+    if growth.empty:  # a single n: no growth to fit
+        growth = pd.DataFrame(columns=["alpha", "points", "n_min", "n_max", "k_at_n_min", "slope", "slope_se", "chi2_per_dof",
+                                       "dof", "slope_se_scaled", "ci95_low", "ci95_high"])
     shown = data.get("figure_series") or [s for s in series if int(s.attrs["n"]) == int(figure_n)]
     return {
         "fits": fits,
@@ -101,8 +104,8 @@ def collapse_onsets(series):
 
 def summarise(tables):
     fits, km, growth, old, vm = tables["fits"], tables["k_model"], tables["k_growth"], tables["k_old"], tables["variance_model"].iloc[0]
-    per_alpha = growth[growth["alpha"] != "pooled"]
-    pooled = growth[growth["alpha"] == "pooled"]
+    per_alpha = growth[growth["alpha"].astype(str) != "pooled"] if len(growth) else growth
+    pooled = growth[growth["alpha"].astype(str) == "pooled"] if len(growth) else growth
     return {
         "k_alpha": [{"n": int(r.n), "alpha": float(r.alpha), "k_alpha": float(r.k_alpha), "se": float(r.k_alpha_se)} for r in fits.itertuples()],
         "k_model": [{"n": int(r.n), "a": float(r.a), "a_se": float(r.a_se_scaled), "b": float(r.b), "b_se": float(r.b_se_scaled),

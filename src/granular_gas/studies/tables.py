@@ -19,7 +19,10 @@ def write_csv(table, path):
 
 def read_csv(path):
     # "none" and "no collapse" are values, not missing data (see analysis.cases)
-    return pd.read_csv(path, keep_default_na=False, na_values=["", "nan", "NaN"])
+    try:
+        return pd.read_csv(path, keep_default_na=False, na_values=["", "nan", "NaN"])
+    except pd.errors.EmptyDataError:  # a table with no rows and no columns (e.g. no growth with one n)
+        return pd.DataFrame()
 
 
 def write_json(data, path):
