@@ -218,6 +218,16 @@ stiff:
     "n = 20 to tau = 10^4": {n: 20, tau_end: 10000}
     "n = 1000 to tau = 10^4": {tau_end: 10000}
 
+resolution:
+  # the figure-6 case regularised by every t_c and delta: zero-time collisions,
+  # smallest gaps, collisions per unit time (tables/resolution.csv)
+  case: {n: 1000, length: 10000.0, alpha: 0.9, boundary: walls, init: uniform}
+  tau_end: 2000
+  snapshots: [250, 500, 750, 1000, 1250, 1500, 1750, 2000]
+  t_c: [1.0e-10, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
+  delta: [1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
+  seeds: 2
+
 numerics:
   # alpha = 0.9 with 20 grains (too few to collapse): the energy ledger as T falls
   ledger: {base: {n: 20, length: 20.0, alpha: 0.9, seed: 1}, tau_end: [10, 100, 1000, 10000, 100000]}

@@ -303,3 +303,17 @@ def test_haff_with_one_n_has_no_growth_and_still_plots(tmp_path):
     outputs = {key: [tmp_path / f"{key}.png"] for key in ("fig2", "fig3", "fig4", "fig5")}
     haff.plot(back, outputs, {})
     assert all(p[0].stat().st_size > 1000 for p in outputs.values())
+
+
+def test_resolution_scene_measures_each_regularisation():
+    from granular_gas.studies import resolution
+
+    case = {"n": 200, "length": 2000.0, "alpha": 0.9, "boundary": "walls", "init": "uniform"}
+    tables = resolution.compute({}, case=case, tau_end=300, snapshots=[150, 300], t_c=[1e-8], delta=[1e-4], seeds=1, stream="test")
+    t = tables["resolution"]
+    assert t[["model", "parameter"]].values.tolist() == [["tc", 1e-8], ["cutoff", 1e-4]]
+    # clusters resolved: (almost) no collision takes zero floating-point time, and every run reaches its end
+    assert (t["zero_time_fraction"] < 1e-3).all() and (t["status"] == "tau_end").all()
+    assert (t["min_gap_rel"] > 0).all() and (t["collisions_per_t"] > 0).all()
+    text = resolution.render(resolution.summarise(tables))
+    assert "t_c = 1e-08" in text and "δ = 0.0001" in text

@@ -214,6 +214,26 @@ rule stiff:
         "../scripts/step.py"
 
 
+rule resolution:
+    # an engine step: the figure-6 case for every t_c and delta (runs kept in memory only)
+    input:
+        warm=ancient(rules.warm_up.output.flag),
+    output:
+        **table_outputs("resolution"),
+    log:
+        f"{OUT}/logs/resolution.log",
+    params:
+        step="compute",
+        study="resolution",
+        options=config["resolution"],
+        engine=ENGINE,
+        code=gs.digest("resolution", "compute"),
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
 rule numerics:
     # an engine step: it runs its own cases
     input:

@@ -174,6 +174,19 @@ properties:
         description: Named changes of the base case.
         additionalProperties: {type: object}
 
+  resolution:
+    type: object
+    additionalProperties: false
+    required: [case, tau_end, snapshots, t_c, delta, seeds]
+    description: "Resolution inside clusters: the figure-6 case regularised by every t_c and delta (tables/resolution.csv)."
+    properties:
+      case: {type: object, description: "simulate keywords of the case (n, length, alpha, boundary, init)."}
+      tau_end: {type: number, exclusiveMinimum: 0, description: End of every run in tau.}
+      snapshots: {type: array, items: {type: number, minimum: 0}, description: Snapshot tau whose gaps are inspected.}
+      t_c: {type: array, items: {type: number, exclusiveMinimum: 0}, description: TC model contact times (physical time).}
+      delta: {type: array, items: {type: number, exclusiveMinimum: 0}, description: Velocity cutoffs.}
+      seeds: {type: integer, minimum: 1, description: Runs per parameter value.}
+
   numerics:
     type: object
     additionalProperties: false

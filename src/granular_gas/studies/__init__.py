@@ -26,7 +26,7 @@ import importlib
 import pathlib
 
 # README order
-STUDIES = ("haff", "calibration", "clusters", "velocity", "k_windows", "chaos", "late", "shape", "regularization", "stiff", "numerics", "cost")
+STUDIES = ("haff", "calibration", "clusters", "velocity", "k_windows", "chaos", "late", "shape", "regularization", "resolution", "stiff", "numerics", "cost")
 
 # the top-level functions of a study that belong to one step only; all else is shared by every step
 STEP_FUNCTIONS = {"summarise": "summarise", "render": "render", "plot": "plot"}
