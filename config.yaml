@@ -116,20 +116,27 @@ ensembles:
     record:
       temperature: {points: 161}
       moments: {points: 41}
-  physical_time:
-    description: Cooling in physical time, late regime (TC model), on a ring as in Ben-Naim et al.
+  late:
+    description: The late-time regime on a ring (Ben-Naim et al. 1999), to a fixed physical time, velocity cutoff
     boundary: periodic
     init: uniform
     length_per_grain: 1.0
     alpha: [0.5, 0.7, 0.9]
-    n: [10000]
+    n: [100000]
     grains_per_point: 1
     min_seeds: 3
-    tau_end: 3000
-    regularization: tc
-    t_c: 1.0e-6
+    collision_times: 10000         # t_end = 10^4 / omega0: two decades past 10 Haff times at alpha = 0.9
+    tau_end: 100000                # a safety cap only (the runs reach tau ~ 3000-9000)
+    # Ben-Naim et al.'s own regularisation and the cheapest here: collisions
+    # slower than delta are elastic.  At t omega0 = 10^4 the rms velocity is
+    # still ~2 delta; the paired variant delta = 3e-3 (beyond.late.variants)
+    # checks that the exponent does not depend on it.
+    regularization: cutoff
+    delta: 1.0e-2
     record:
-      temperature: {log_points: 400, first: 0.01}
+      temperature: {log_points: 300, first: 0.01}
+      snapshot: [1, 3, 10, 30, 100, 300, 1000, 3000, 10000, 30000]   # cluster masses (only those reached by t_end)
+      final_state: true            # the velocity profile at t_end
   shape:
     description: The velocity distribution's shape at equal cooling stages for several alpha (TC past collapses)
     boundary: walls
@@ -247,8 +254,13 @@ beyond:
       default: [0.0, 1.0]
       late: [1.0, 3.0]
   chaos: chaos
-  physical_time:
-    ensemble: physical_time
-    t_c: [1.0e-6, 1.0e-4, 1.0e-2]   # the late exponent turned out to depend on t_c: show it
-  late_decades: 1.0               # the late exponent: the last decade of t before each run's end
+  late:
+    ensemble: late
+    variants:                      # paired by seed with the ensemble's runs (same seed stream)
+      - {regularization: cutoff, value: 3.0e-3, alpha: [0.9]}
+    decades: 2.0                   # fit T ~ t^-beta over the last two decades of t before t_end
+    min_haff_times: 10.0           # ... which must start after 10 Haff times (else flagged)
+    gap_fraction: 0.1              # clusters: separated by gaps > 0.1 L/n
+    profile_grains: 10000
+    sticky_points: 161
   shape: shape

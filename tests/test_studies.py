@@ -10,7 +10,7 @@ import pytest
 import granular_gas.studies as gs
 from granular_gas.analysis.ensemble import temperature_series
 from granular_gas.studies import chaos, clusters, cost, haff, k_windows, late, shape, stiff, velocity
-from granular_gas.theory import K_UNIFORM, KURTOSIS_UNIFORM
+from granular_gas.theory import BETA_STICKY, K_UNIFORM, KURTOSIS_UNIFORM
 from granular_gas.workflow import parse_run_path, run_path
 
 from synthetic import haff_runs, run
@@ -128,17 +128,99 @@ def test_chaos_rate_equals_the_prediction_when_both_are_exact():
     assert math.isnan(s["alphas"][0]["tau_parted"]) and s["alphas"][0]["initial_rate"] == pytest.approx(rate)
 
 
-def test_late_recovers_a_power_law_exponent():
-    beta = 0.6
-    t = np.geomspace(1e-2, 1e4, 200)
-    tau = np.linspace(0, 100, 200)
-    runs = [run(s, n=1000, alpha=0.7, tau=tau, ln_T=-beta * np.log(t), t=t) for s in range(3)]
-    series = temperature_series(runs)
-    tables = late.compute({"variants": [(1e-6, [(series, runs)])]}, decades=2.0)
+def _late_runs(alpha, beta, seeds, delta=1e-2, n=1000, s_end=1e4, mass_exponent=BETA_STICKY):
+    """Ring runs with T/T0 = (t omega0)^(-beta) for t omega0 > 1, snapshots whose
+    clusters (gaps above 0.1 L/n) have mean mass (t omega0)^mass_exponent, and a final state."""
+    omega0 = 2.0 / 3.0  # uniform start, L = n
+    s = np.concatenate([[0.0], np.geomspace(1e-2, s_end / 2, 120)])
+    tau = s.copy()  # tau = t omega0 here
+    ln_T = math.log(1 / 3) - beta * np.log(np.maximum(s, 1.0))
+    snap_tau = np.array([10.0, 100.0, 1000.0])
+
+    def gaps(sv):
+        clusters = max(1, int(round(n / sv**mass_exponent)))
+        g = np.full(n, 1e-6)
+        g[np.linspace(0, n - 1, clusters).astype(int)] = (n - (n - clusters) * 1e-6) / clusters
+        return g
+
+    out = []
+    for k in seeds:
+        g_final = gaps(s_end)
+        x_final = np.concatenate([[0.0], np.cumsum(g_final[:-1])])
+        r = run(k, n=n, alpha=alpha, boundary="periodic", regularization="cutoff", tau=tau, ln_T=ln_T, t=s / omega0,
+                gap=(("snapshot_tau", "pair"), np.stack([gaps(v) for v in snap_tau])), snapshot_tau_coord=("snapshot_tau", snap_tau),
+                x_final=("grain", x_final), v_final=("grain", np.sin(np.arange(n))),
+                zero_time_collisions=("tau", np.zeros(s.size, int)))
+        r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - beta * math.log(s_end),
+                        "final_tau": s_end, "delta": delta})
+        out.append(r)
+    return out
+
+
+def _sticky_table(beta, seeds, n=1000, s_end=1e4):
+    s = np.concatenate([[0.0], np.geomspace(1e-2, s_end, 61)])
+    rows = []
+    for k in seeds:
+        mass = np.maximum(s, 1.0) ** BETA_STICKY
+        rows.append(pd.DataFrame({"n": n, "length": float(n), "seed": 100 + k, "omega0": 2 / 3, "t_omega0": s,
+                                  "T": (1 / 3) * np.maximum(s, 1.0) ** -beta, "clusters": np.round(n / mass).astype(int),
+                                  "mean_mass": mass, "cpu_seconds": 0.1}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
+    groups = [("cutoff", 1e-2, [_late_runs(0.7, 0.6, range(3)), _late_runs(0.9, BETA_STICKY, range(3))]),
+              ("cutoff", 3e-3, [_late_runs(0.9, BETA_STICKY, range(3), delta=3e-3)])]
+    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, range(3))}, decades=2.0, min_haff_times=10.0)
+    e = tables["exponents"].set_index(["gas", "value", "alpha"], drop=False)
+    assert len(e) == 4
+    a = e.loc[("inelastic", 1e-2, 0.7)]
+    assert a["beta"] == pytest.approx(0.6, rel=1e-9) and a["seeds"] == 3
+    assert a["t_from"] == pytest.approx(100.0) and a["t_to"] == pytest.approx(1e4)
+    assert a["start_haff_times"] == pytest.approx(100 * 0.51) and a["in_late_regime"]
+    sticky = tables["exponents"][tables["exponents"]["gas"] == "sticky"].iloc[0]
+    assert sticky["beta"] == pytest.approx(BETA_STICKY, rel=1e-9) and sticky["mass_exponent"] == pytest.approx(BETA_STICKY, rel=1e-9)
+    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9)
+    b = e.loc[("inelastic", 1e-2, 0.9)]
+    # T t^(2/3) is flat at 1 for beta = 2/3: equal amplitudes
+    assert b["amplitude"] == pytest.approx(1.0, rel=1e-6) and b["amplitude_over_sticky"] == pytest.approx(1.0, rel=1e-6)
+    # the gap rule recovers the cluster masses of the snapshots (rounding: a few per cent)
+    assert b["mass_exponent"] == pytest.approx(BETA_STICKY, abs=0.03)
+    # the variant is paired with the scene's own regularisation by seed: identical runs differ by 0
+    v = e.loc[("inelastic", 3e-3, 0.9)]
+    assert v["paired_diff"] == pytest.approx(0.0, abs=1e-12) and v["paired_seeds"] == 3
+    assert math.isnan(b["paired_diff"])
+    curves = tables["curves"]
+    flat = curves[(curves["gas"] == "sticky") & (curves["t_omega0"] > 1.0)]
+    np.testing.assert_allclose(flat["compensated"], 1.0, rtol=1e-9)
+    assert set(tables["profile"]["alpha"]) == {0.7, 0.9} and tables["profile"]["grain"].max() == 999
+    text = late.render(late.summarise(tables))
+    assert "0.600 ± 0.000" in text and "sticky gas" in text and "paired" in text
+    # the figure, from the tables as the workflow stores them
+    from granular_gas.studies.tables import read_csv, write_csv
+
+    for name, table in tables.items():
+        write_csv(table, tmp_path / f"{name}.csv")
+    stored = {name: read_csv(tmp_path / f"{name}.csv") for name in tables}
+    assert late.render(late.summarise(stored)) == text
+    late.plot(stored, {"late_regime": [tmp_path / "late.png"]}, {})
+    assert (tmp_path / "late.png").stat().st_size > 10_000
+
+
+def test_late_flags_a_window_in_the_haff_regime():
+    groups = [("cutoff", 1e-2, [_late_runs(0.9, 0.7, range(2), s_end=100.0)])]
+    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, range(2), s_end=100.0)}, decades=2.0)
     row = tables["exponents"].iloc[0]
-    assert row["beta"] == pytest.approx(beta, rel=1e-9)
-    assert row["t_to"] / row["t_from"] == pytest.approx(100.0)
-    assert "0.600" in late.render(late.summarise(tables))
+    assert not row["in_late_regime"] and "Haff regime" in late.render(late.summarise(tables))
+
+
+def test_late_sticky_runs_a_small_ring():
+    table = late.run_sticky([dict(n=200, length=200.0, seeds=[1, 2], omega0=2 / 3, collision_times=100.0)], record_points=20)
+    assert sorted(table["seed"].unique()) == [1, 2] and len(table) == 2 * 21
+    assert table["t_omega0"].max() == pytest.approx(100.0)
+    first = table[table["t_omega0"] == 0]
+    assert (first["clusters"] == 200).all()
+    assert (table.groupby("seed")["clusters"].apply(lambda c: c.is_monotonic_decreasing)).all()
 
 
 def test_shape_of_a_uniform_distribution_has_no_peak_at_zero():

@@ -67,9 +67,12 @@ def runs(ens):
 
 
 def tau_end(ens, alpha):
-    """End of the runs: a fixed tau, or a number of Haff times 1/(1 - alpha^2)."""
+    """End of the runs: a fixed tau, or a number of Haff times 1/(1 - alpha^2);
+    None if the runs end at a physical time only (``collision_times``)."""
     if ens.get("tau_end") is not None:
         return float(ens["tau_end"])
+    if ens.get("haff_times") is None and ens.get("collision_times") is not None:
+        return None
     if alpha == 1.0:
         raise ValueError("haff_times needs alpha < 1; give tau_end for alpha = 1")
     return float(ens["haff_times"]) / (1.0 - alpha * alpha)
@@ -81,6 +84,8 @@ def _grid(spec, end, alpha):
     (tau = h / (1 - alpha^2)), or a list."""
     if spec is None:
         return []
+    if isinstance(spec, dict) and end is None and ("points" in spec or "log_points" in spec or "step" in spec):
+        raise ValueError("a grid of points up to tau_end needs tau_end (give it as a cap with collision_times)")
     if isinstance(spec, dict):
         if "points" in spec:
             return np.linspace(0.0, end, int(spec["points"])).tolist()
@@ -107,6 +112,20 @@ def stream_seed(stream, n, alpha, seed):
     return int(np.random.SeedSequence(entropy).generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
+def omega0(ens, n):
+    """The initial collision frequency (n/L) <|v_i - v_j|> of an ensemble's runs (v_max = 1)."""
+    from .analysis.physics import initial_collision_frequency
+
+    return initial_collision_frequency({"n": n, "length": float(ens["length_per_grain"]) * n, "v_max": 1.0, "init": ens["init"]})
+
+
+def t_end(ens, n):
+    """The physical end time ``collision_times / omega0``, or None."""
+    if ens.get("collision_times") is None:
+        return None
+    return float(ens["collision_times"]) / omega0(ens, n)
+
+
 def run_parameters(ens, n, alpha, seed):
     """Keyword arguments of :func:`granular_gas.simulate` for run ``seed`` (an index) of ``ens``.
 
@@ -131,6 +150,10 @@ def run_parameters(ens, n, alpha, seed):
         histogram_tau=_grid(rec.get("histogram"), end, alpha),
         moments_tau=_grid(rec.get("moments"), end, alpha),
     )
+    if ens.get("collision_times") is not None:
+        kw["t_end"] = t_end(ens, n)
+    if rec.get("final_state"):
+        kw["final_state"] = True
     if ens.get("wall_alpha") is not None:
         kw["wall_alpha"] = float(ens["wall_alpha"])
     if kw["regularization"] == "tc":

@@ -34,7 +34,7 @@ ensembles:
   ladder: {n: [100, 1000], min_seeds: 3}
   ladder_gauss: {n: [100, 1000], min_seeds: 3}
   chaos: {n: [10000], min_seeds: 2}
-  physical_time: {alpha: [0.5, 0.9], n: [2000], min_seeds: 2, tau_end: 500, record: {temperature: {log_points: 200, first: 0.01}}}
+  late: {alpha: [0.7], n: [2000], min_seeds: 2, collision_times: 1000, record: {temperature: {log_points: 150, first: 0.01}, snapshot: [10, 100, 1000]}}
   shape: {alpha: [0.9, 0.99], n: [5000], min_seeds: 2}
 figures:
   temperature: {n: 1000}
@@ -53,6 +53,6 @@ regularization_study:
 error_vs_cpu:
   seeds: [2, 3]
 beyond:
-  physical_time: {t_c: [1.0e-6, 1.0e-2]}
+  late: {variants: [{regularization: cutoff, value: 3.0e-3, alpha: [0.7]}], decades: 1.0, profile_grains: 2000, sticky_points: 61}
   k_windows:
     windows: {early: [0.0, 0.25], default: [0.0, 1.0], late: [1.0, 2.5]}

@@ -60,16 +60,26 @@ def _regularization_variants():
     ]
 
 
-def _physical_time_variants():
-    """(t_c, ensemble name) of the physical-time scene."""
-    spec = config.get("beyond", {}).get("physical_time")
+def _late_variants():
+    """(regularization, value, ensemble name) of the late-time scene: its ensemble
+    first, then each variant, derived from it (same seed stream: paired by
+    seed) and restricted to the variant's alpha."""
+    spec = config.get("beyond", {}).get("late")
     if not spec:
         return []
-    return [(float(v), derive_ensemble(spec["ensemble"], "tc", v)) for v in spec["t_c"]]
+    ens = ensemble(spec["ensemble"])
+    model = ens.get("regularization", "none")
+    own = {"tc": ens.get("t_c"), "cutoff": ens.get("delta")}.get(model)
+    out = [(model, float(own) if own is not None else float("nan"), spec["ensemble"])]
+    for v in spec.get("variants", []):
+        name = derive_ensemble(spec["ensemble"], v["regularization"], v["value"])
+        config["ensembles"][name]["alpha"] = [float(a) for a in v["alpha"]]
+        out.append((v["regularization"], float(v["value"]), name))
+    return out
 
 
 REG_VARIANTS = _regularization_variants()
-PHYSICAL_VARIANTS = _physical_time_variants()
+LATE_VARIANTS = _late_variants()
 BEYOND = config.get("beyond", {})
 
 
@@ -155,7 +165,8 @@ def run_mem_mb(wildcards, attempt):
 def run_runtime(wildcards, attempt):
     """Minutes for one run: at least 5, and 4 times the collisions at 10^7/s."""
     p = run_params(wildcards)
-    return int(5 + 4 * p["n"] * p["tau_end"] / 2 / 1e7 / 60) * attempt
+    tau = p["tau_end"] if p["tau_end"] is not None else 1e4  # runs to a physical time: a guess
+    return int(5 + 4 * p["n"] * tau / 2 / 1e7 / 60) * attempt
 
 
 def series_groups(name):
@@ -187,6 +198,23 @@ STIFF = stiff_groups() if config.get("stiff") else {}
 
 def stiff_cases_of(wildcards):
     return STIFF[wildcards.group]
+
+
+def late_groups():
+    """[(regularization, value, series paths, per-point run paths)] of the late-time scene."""
+    return [(model, value, *series_groups(name)) for model, value, name in LATE_VARIANTS]
+
+
+def late_sticky_options():
+    """The sticky gas at the late ensemble's n, L, seed count and end time (its own seed stream)."""
+    spec = BEYOND["late"]
+    ens = ensemble(spec["ensemble"])
+    points = []
+    for n in ens["n"]:
+        seeds = [gw.stream_seed(f"{ens['seed_stream']}-sticky", n, 0.0, s) for s in gw.seeds_for(ens, n)]
+        points.append(dict(n=int(n), length=float(ens["length_per_grain"]) * n, seeds=seeds, omega0=gw.omega0(ens, n),
+                           collision_times=float(ens["collision_times"])))
+    return dict(points=points, record_points=int(spec.get("sticky_points", 161)))
 
 
 def regularization_inputs():
@@ -221,7 +249,7 @@ TABLES = {
     "velocity": {"distributions": "velocity_distributions", "moments": "velocity_moments", "runs": "velocity_runs"},
     "k_windows": {"k": "k_windows"},
     "chaos": {"rates": "chaos_rates", "prediction": "chaos_prediction", "onsets": "chaos_onsets"},
-    "late": {"curves": "physical_time_curves", "exponents": "late_exponent"},
+    "late": {"exponents": "late_exponent", "curves": "late_curves", "clusters": "late_clusters", "profile": "late_profile"},
     "shape": {"shape": "velocity_shape", "distributions": "velocity_shape_distributions"},
     "regularization": {
         "convergence": "regularization_convergence", "paired": "regularization_paired",
@@ -244,7 +272,7 @@ FIGURES = {
     "velocity": {"fig7": ("fig7_velocity_distributions", "fig7.rst", "Figures")},
     "k_windows": {"k_windows": ("k_windows", "k_windows.rst", "Beyond the paper")},
     "chaos": {"molecular_chaos": ("molecular_chaos", "chaos.rst", "Beyond the paper")},
-    "late": {"physical_time": ("physical_time", "physical_time.rst", "Beyond the paper")},
+    "late": {"late_regime": ("late_regime", "late_regime.rst", "Beyond the paper")},
     "shape": {"velocity_shape": ("velocity_shape", "velocity_shape.rst", "Beyond the paper")},
     "regularization": {"regularization_convergence": ("regularization_convergence", "regularization.rst", "Accuracy")},
     "stiff": {"stiff_cases": ("stiff_cases", "stiff_cases.rst", "Accuracy")},

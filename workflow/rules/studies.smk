@@ -136,10 +136,29 @@ rule chaos:
         "../scripts/step.py"
 
 
+rule late_sticky:
+    # an engine step: the sticky gas (ballistic aggregation) at the late scene's n, L and seed count
+    input:
+        warm=ancient(rules.warm_up.output.flag),
+    output:
+        f"{OUT}/tables/late_sticky_runs.csv",
+    log:
+        f"{OUT}/logs/late_sticky.log",
+    params:
+        step="late_sticky",
+        options=late_sticky_options(),
+        engine=ENGINE,
+        code=gs.digest("late", "compute"),
+    conda:
+        ENV
+    script:
+        "../scripts/step.py"
+
+
 rule late:
     input:
-        series=[p for _, name in PHYSICAL_VARIANTS for p in series_groups(name)[0]],
-        runs=[p for _, name in PHYSICAL_VARIANTS for p in ensemble_runs(name)],
+        runs=[p for _, _, name in LATE_VARIANTS for p in ensemble_runs(name)],
+        sticky=rules.late_sticky.output[0],
     output:
         **table_outputs("late"),
     log:
@@ -147,8 +166,13 @@ rule late:
     params:
         step="compute",
         study="late",
-        load=dict(variants=[(t_c, series_groups(name)) for t_c, name in PHYSICAL_VARIANTS]),
-        options=dict(decades=BEYOND.get("late_decades", 1.0)),
+        load=dict(groups=[(model, value, runs) for model, value, _, runs in late_groups()]),
+        options=dict(
+            decades=BEYOND["late"].get("decades", 2.0),
+            min_haff_times=BEYOND["late"].get("min_haff_times", 10.0),
+            gap_fraction=BEYOND["late"].get("gap_fraction", 0.1),
+            profile_grains=BEYOND["late"].get("profile_grains", 10000),
+        ),
         code=gs.digest("late", "compute"),
     localrule: True
     conda:

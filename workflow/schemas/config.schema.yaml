@@ -46,6 +46,7 @@ properties:
         seed_stream: {type: string, pattern: "^[A-Za-z0-9_.+-]+$", description: "Name of the ensemble's stream of seeds (default: its own name); every (stream, n, alpha, seed index) draws independent random numbers, and ensembles sharing a stream start from the same states (paired comparisons)."}
         tau_end: {type: number, minimum: 0, description: "End of every run, in tau = 2N/n (give this or haff_times)."}
         haff_times: {type: number, exclusiveMinimum: 0, description: "End of the runs in Haff times: tau_end = haff_times / (1 - alpha^2)."}
+        collision_times: {type: number, exclusiveMinimum: 0, description: "End of the runs in physical time, in initial collision times: t_end = collision_times / omega0, omega0 = (n/L) <|v_i - v_j|> at t = 0. Alone, or with tau_end (or haff_times) as a cap: whichever comes first."}
         max_events: {type: integer, minimum: 1, description: Event budget per run (a safety net; default none).}
         regularization: {enum: [none, tc, cutoff], default: none, description: "Against inelastic collapse: the TC model or a relative-velocity cutoff."}
         t_c: {type: number, exclusiveMinimum: 0, description: TC model contact time (physical time units).}
@@ -62,9 +63,12 @@ properties:
             moments: {$ref: "#/$defs/grid"}
             histogram_bins: {type: integer, minimum: 1, default: 80}
             histogram_range: {type: number, exclusiveMinimum: 0, default: 4.0, description: "Histograms of v/sqrt(T) on [-range, range]."}
+            final_state: {type: boolean, default: false, description: "Also store the final positions and velocities (x_final, v_final)."}
       oneOf:
         - required: [tau_end]
         - required: [haff_times]
+        - required: [collision_times]
+          not: {anyOf: [{required: [tau_end]}, {required: [haff_times]}]}
       allOf:
         - if: {properties: {regularization: {const: tc}}, required: [regularization]}
           then: {required: [t_c]}
@@ -239,15 +243,30 @@ properties:
             description: "Named fit windows in cooling depth ln(T0/T)."
             additionalProperties: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
       chaos: {type: string, description: "Ensemble of the molecular-chaos test (a ring; records temperature and moments)."}
-      physical_time:
+      late:
         type: object
         additionalProperties: false
-        required: [ensemble, t_c]
-        description: "Cooling in physical time: an ensemble (a ring) rerun with each TC t_c."
+        required: [ensemble]
+        description: "The late-time regime against a sticky gas (tables/late_exponent.csv): T ~ t^(-beta) fitted per seed over a window set in advance, beside ballistic aggregation at equal n, L and seeds."
         properties:
-          ensemble: {type: string}
-          t_c: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
-      late_decades: {type: number, exclusiveMinimum: 0, default: 1.0, description: "The late exponent is fitted over this many decades of t before the run's end."}
+          ensemble: {type: string, description: "The ensemble (a ring, ending at collision_times, recording snapshots and its final state)."}
+          variants:
+            type: array
+            default: []
+            description: "Other regularisations of the same ensemble at some alpha, paired by seed (same seed stream): is beta independent of the regularisation?"
+            items:
+              type: object
+              additionalProperties: false
+              required: [regularization, value, alpha]
+              properties:
+                regularization: {enum: [tc, cutoff]}
+                value: {type: number, exclusiveMinimum: 0, description: "t_c (tc) or delta (cutoff)."}
+                alpha: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 1}
+          decades: {type: number, exclusiveMinimum: 0, default: 2.0, description: "The fit window: the last this many decades of t before each run's end."}
+          min_haff_times: {type: number, minimum: 0, default: 10.0, description: "A window starting before this many Haff times 1/(1 - alpha^2) (in t omega0) is flagged as reaching into the Haff regime."}
+          gap_fraction: {type: number, exclusiveMinimum: 0, default: 0.1, description: "Cluster rule of the inelastic gas: a gap above gap_fraction * L/n separates two clusters (every grain belongs to one; mean mass = n / clusters)."}
+          profile_grains: {type: integer, minimum: 10, default: 10000, description: "Grains of the final velocity profile kept in the table (the first of the ring)."}
+          sticky_points: {type: integer, minimum: 10, default: 161, description: "Records of the sticky gas, log-spaced in t omega0 from 0.01 to the end."}
       shape: {type: string, description: "Ensemble of the velocity-distribution shape (records histograms)."}
 
 required: [outdir, ensembles, haff_fit, figures]

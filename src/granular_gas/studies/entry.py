@@ -83,6 +83,12 @@ def stiff_group(smk):
     write_csv(stiff.run_group(smk.params.cases), smk.output[0])
 
 
+def late_sticky(smk):
+    from . import late
+
+    write_csv(late.run_sticky(**smk.params.options), smk.output[0])
+
+
 def compute(smk):
     mod = module(smk.params.study)
     inputs = {key: _files(value) for key, value in _named(smk.input).items()}
@@ -149,7 +155,7 @@ def _summaries(inputs):
     return [(name, paths[name]) for name in STUDIES if name in paths]
 
 
-STEPS = {f.__name__: f for f in (warm_up, simulate, series, stiff_group, compute, plot, summarise, merge, render, timings, publish)}
+STEPS = {f.__name__: f for f in (warm_up, simulate, series, stiff_group, late_sticky, compute, plot, summarise, merge, render, timings, publish)}
 
 
 def run(smk):

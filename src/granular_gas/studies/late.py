@@ -1,73 +1,241 @@
-"""Cooling in physical time: T(t) against Haff's law with no free parameter,
-and the late exponent of T ~ t^(-beta) for every t_c and alpha.
+"""The late-time regime against a sticky gas (Ben-Naim, Chen, Doolen & Redner,
+PRL 83, 4069 (1999)): on a ring, does the inelastic gas cool as T ~ t^(-2/3),
+with cluster masses growing as t^(2/3) and a shock-like velocity profile, as
+ballistic aggregation does at equal n?
 
-compute: per (t_c, alpha) the ensemble series and its runs -> curves and exponents.
+Time is t omega0 (initial collision times).  The rule, set in advance: beta
+of T ~ t^(-beta) is fitted per seed over the last ``decades`` decades of t
+before the run's end t_end (the same window for every alpha and for the
+sticky gas), flagged if it starts before ``min_haff_times`` Haff times
+1/(1 - alpha^2); mean and standard error over seeds.  Regularisation
+variants (paired by seed: same seed stream) give the paired difference of
+beta from the scene's own regularisation.
+
+run_sticky: the sticky gas (an engine step of its own, tables/late_sticky_runs.csv).
+compute: the runs of every regularisation and the sticky table -> exponents,
+compensated curves T t^(2/3), cluster masses, the final velocity profile.
 """
 
 from __future__ import annotations
 
 import logging
 import math
+import time
 
 import numpy as np
 import pandas as pd
 
-from ..analysis.physics import haff_physical_time, late_exponent
+from ..analysis.late import cluster_masses, fit_window, mean_se, on_grid, paired, power_law, ring_gaps, run_curve
 from ..output import open_run
-from ..theory import BETA_STICKY
+from ..theory import BETA_STICKY, K_UNIFORM
 
 log = logging.getLogger("granular_gas")
 
+STICKY = "sticky"
+INELASTIC = "inelastic"
+CURVE_POINTS_PER_DECADE = 16
+CURVE_FIRST = 0.01  # t omega0 of the first point of the curves
 
-def load(inputs, variants):
-    """``variants``: [(t_c, (series paths, per-point run paths))]."""
-    return {"variants": [(t_c, [(open_run(s), [open_run(p) for p in paths]) for s, paths in zip(series, groups)])
-                         for t_c, (series, groups) in variants]}
+
+def run_sticky(points, record_points):
+    """Ballistic aggregation for each point {n, length, seeds, omega0, collision_times}:
+    one row per (seed, record) with T, the cluster count and the mean mass."""
+    from ..sticky import simulate_sticky
+
+    rows = []
+    for p in points:
+        end = float(p["collision_times"])
+        s_rec = np.concatenate([[0.0], np.geomspace(CURVE_FIRST, end, int(record_points))])
+        for seed in p["seeds"]:
+            clock = time.process_time()
+            ds = simulate_sticky(n=int(p["n"]), length=float(p["length"]), seed=int(seed), t_end=end / p["omega0"],
+                                 record_t=s_rec / p["omega0"])
+            cpu = time.process_time() - clock
+            log.info("sticky n %d seed %d: %d clusters at the end, %.2f CPU s", p["n"], seed, ds.attrs["final_clusters"], cpu)
+            rows.append(pd.DataFrame({"n": int(p["n"]), "length": float(p["length"]), "seed": int(seed), "omega0": float(p["omega0"]),
+                                      "t_omega0": s_rec, "T": ds["T"].values, "clusters": ds["clusters"].values,
+                                      "mean_mass": ds["mean_mass"].values, "cpu_seconds": cpu}))
+    return pd.concat(rows, ignore_index=True)
 
 
-def compute(data, decades):
-    curves, rows = [], []
-    for t_c, points in data["variants"]:
-        for s, runs in points:
-            c = haff_physical_time(s, runs)
-            c.insert(0, "alpha", float(s.attrs["alpha"]))
-            c.insert(0, "t_c", float(t_c))
-            curves.append(c)
-            beta, se, count, t_from, t_to = late_exponent(runs, decades)
-            rows.append({"t_c": float(t_c), "alpha": float(s.attrs["alpha"]), "beta": beta, "beta_se": se, "seeds": count,
-                         "t_from": t_from, "t_to": t_to, "decades": float(decades),
-                         "regularized_fraction": float(np.mean(s["regularized_fraction"].values)),
-                         "reached_end": int(sum(1 for r in runs if r.attrs["status"] == "tau_end")),
-                         "end_tau_min": float(np.min(s["stop_tau"].values))})
-            log.info("t_c %g alpha %g: beta = %.3f +- %.3f (%d seeds)", t_c, rows[-1]["alpha"], beta, se, count)
-    return {"curves": pd.concat(curves, ignore_index=True), "exponents": pd.DataFrame(rows)}
+def load(inputs, groups):
+    """``groups``: [(regularization, value, per-(n, alpha) lists of run paths)]; ``inputs["sticky"]``: the sticky table."""
+    return {"groups": [(model, float(value), [[open_run(p) for p in paths] for paths in points]) for model, value, points in groups],
+            "sticky": pd.read_csv(inputs["sticky"][0])}
+
+
+# -- per seed -------------------------------------------------------------------
+def _inelastic_seed(run, decades, gap_fraction):
+    """Curve, fit and cluster masses of one engine run."""
+    s, ln_rel, tau = run_curve(run)
+    lo, hi = fit_window(s[-1], decades)
+    slope, points = power_law(s, ln_rel, lo, hi)
+    m = (s >= lo) & (s <= hi)
+    n, length = int(run.attrs["n"]), float(run.attrs["length"])
+    mean_gap = length / n
+    masses = []
+    if "snapshot_tau" in run.coords:
+        # the snapshot's t from the record (log-log interpolation in tau; the record is dense)
+        ok = (tau > 0) & np.isfinite(tau)
+        for k, st in enumerate(run["snapshot_tau"].values):
+            if st <= 0:
+                continue
+            ss = float(np.exp(np.interp(math.log(st), np.log(tau[ok]), np.log(s[ok]))))
+            masses.append((ss, *cluster_masses(run["gap"].values[k], mean_gap, gap_fraction)))
+    if "x_final" in run:
+        masses.append((float(s[-1]), *cluster_masses(ring_gaps(run["x_final"].values, length), mean_gap, gap_fraction)))
+    return {"s": s, "ln_rel": ln_rel, "beta": -slope, "points": points, "lo": lo, "hi": hi,
+            "amplitude": float(np.exp(np.mean(ln_rel[m] + BETA_STICKY * np.log(s[m])))) if m.any() else math.nan,
+            "masses": masses}
+
+
+def _sticky_seed(table, decades):
+    table = table.sort_values("t_omega0")
+    s = table["t_omega0"].values
+    ln_rel = np.log(table["T"].values) - math.log(table["T"].values[0])
+    lo, hi = fit_window(s[-1], decades)
+    slope, points = power_law(s, ln_rel, lo, hi)
+    m = (s >= lo) & (s <= hi)
+    masses = [(float(a), int(c), float(b), math.nan) for a, b, c in zip(s, table["mean_mass"].values, table["clusters"].values) if a > 0]
+    return {"s": s, "ln_rel": ln_rel, "beta": -slope, "points": points, "lo": lo, "hi": hi,
+            "amplitude": float(np.exp(np.mean(ln_rel[m] + BETA_STICKY * np.log(s[m])))) if m.any() else math.nan,
+            "masses": masses}
+
+
+# -- per point ------------------------------------------------------------------
+def _point(label, seeds, decades):
+    """The row, curve and cluster rows of one (gas, regularisation, n, alpha) from its per-seed results {seed: dict}."""
+    gas, model, value, n, alpha = label
+    beta, beta_se, count = mean_se([r["beta"] for r in seeds.values()])
+    amp, amp_se, _ = mean_se([r["amplitude"] for r in seeds.values()])
+    mass_exp = {}
+    for k, r in seeds.items():
+        if r["masses"]:
+            ms = np.array([(a, b) for a, _, b, *_ in r["masses"]])
+            mass_exp[k] = power_law(ms[:, 0], np.log(ms[:, 1]), r["lo"], r["hi"])[0]
+    z, z_se, _ = mean_se(list(mass_exp.values()))
+    row = {"gas": gas, "regularization": model, "value": value, "alpha": alpha, "n": n, "seeds": count,
+           "beta": beta, "beta_se": beta_se, "t_from": float(np.mean([r["lo"] for r in seeds.values()])),
+           "t_to": float(np.mean([r["hi"] for r in seeds.values()])), "decades": float(decades),
+           "fit_points": int(np.min([r["points"] for r in seeds.values()])),
+           "start_haff_times": float(np.mean([r["lo"] for r in seeds.values()]) * (1 - alpha * alpha)) if math.isfinite(alpha) else math.inf,
+           "amplitude": amp, "amplitude_se": amp_se, "mass_exponent": z, "mass_exponent_se": z_se,
+           "mean_mass_end": float(np.mean([r["masses"][-1][2] for r in seeds.values() if r["masses"]])) if any(r["masses"] for r in seeds.values()) else math.nan}
+    top = min(r["s"][-1] for r in seeds.values())
+    grid = np.geomspace(CURVE_FIRST, top, max(2, int(round(CURVE_POINTS_PER_DECADE * math.log10(top / CURVE_FIRST))) + 1))
+    ys = np.array([on_grid(r["s"], r["ln_rel"], grid) for r in seeds.values()])
+    comp = np.exp(ys + BETA_STICKY * np.log(grid))
+    curve = pd.DataFrame({"gas": gas, "regularization": model, "value": value, "alpha": alpha, "n": n, "t_omega0": grid,
+                          "T_rel": np.exp(ys.mean(axis=0)), "compensated": comp.mean(axis=0),
+                          "compensated_se": comp.std(axis=0, ddof=1) / math.sqrt(len(ys)) if len(ys) > 1 else np.nan,
+                          "haff_rel": (1 + 0.5 * K_UNIFORM * (1 - alpha * alpha) * grid) ** -2.0 if gas == INELASTIC else np.nan})
+    clusters = pd.DataFrame([{"gas": gas, "regularization": model, "value": value, "alpha": alpha, "n": n, "seed": k,
+                              "t_omega0": a, "clusters": c, "mean_mass": b, "weighted_mass": w}
+                             for k, r in seeds.items() for a, c, b, w in r["masses"]])
+    return row, curve, clusters
+
+
+def compute(data, decades, min_haff_times=10.0, gap_fraction=0.1, profile_grains=10000):
+    rows, curves, clusters, profiles, per_seed = [], [], [], [], {}
+    for model, value, points in data["groups"]:
+        for runs in points:
+            a = runs[0].attrs
+            n, alpha = int(a["n"]), float(a["alpha"])
+            seeds = {int(r.attrs["seed"]): _inelastic_seed(r, decades, gap_fraction) for r in runs}
+            row, curve, cl = _point((INELASTIC, model, value, n, alpha), seeds, decades)
+            row["in_late_regime"] = bool(row["start_haff_times"] >= min_haff_times)
+            row["reached_end"] = int(sum(r.attrs["status"] == "t_end" for r in runs))
+            row["regularized_fraction"] = float(np.mean([float(r.attrs["regularized_fraction"]) for r in runs]))
+            row["zero_time_collisions"] = int(sum(int(r["zero_time_collisions"].values[-1]) for r in runs if "zero_time_collisions" in r))
+            row["run_seconds"] = float(sum(float(r.attrs.get("wall_time_s", math.nan)) for r in runs))
+            rows.append(row)
+            curves.append(curve)
+            clusters.append(cl)
+            per_seed[(model, value, n, alpha)] = {k: r["beta"] for k, r in seeds.items()}
+            first = runs[0]
+            if "x_final" in first:
+                v = first["v_final"].values
+                k = min(int(profile_grains), v.size)
+                profiles.append(pd.DataFrame({"regularization": model, "value": value, "alpha": alpha, "n": n, "seed": int(first.attrs["seed"]),
+                                              "t_omega0": float(seeds[int(first.attrs["seed"])]["s"][-1]), "grain": np.arange(k),
+                                              "x": first["x_final"].values[:k], "v": v[:k], "v_scaled": v[:k] / math.sqrt(np.mean(v * v))}))
+            log.info("%s %g, alpha %g: beta = %.4f +- %.4f (%d seeds, t omega0 %.3g-%.3g)", model, value, alpha, row["beta"], row["beta_se"],
+                     row["seeds"], row["t_from"], row["t_to"])
+    # the sticky gas, one point per n
+    sticky = {}
+    for n, table in data["sticky"].groupby("n"):
+        seeds = {int(k): _sticky_seed(t, decades) for k, t in table.groupby("seed")}
+        row, curve, cl = _point((STICKY, "none", math.nan, int(n), math.nan), seeds, decades)
+        row.update({"in_late_regime": True, "reached_end": len(seeds), "regularized_fraction": 0.0, "zero_time_collisions": 0,
+                    "run_seconds": float(table.groupby("seed")["cpu_seconds"].first().sum())})
+        sticky[int(n)] = row
+        rows.append(row)
+        curves.append(curve)
+        clusters.append(cl)
+        log.info("sticky n %d: beta = %.4f +- %.4f (%d seeds)", n, row["beta"], row["beta_se"], row["seeds"])
+    # against 2/3, the sticky gas at equal n, and the scene's own regularisation (paired by seed)
+    base = data["groups"][0][:2]
+    for row in rows:
+        row["beta_minus_two_thirds"] = row["beta"] - BETA_STICKY
+        row["z_two_thirds"] = row["beta_minus_two_thirds"] / row["beta_se"] if row["beta_se"] > 0 else math.nan
+        ref = sticky.get(row["n"])
+        if ref is not None and row["gas"] == INELASTIC:
+            row["beta_minus_sticky"] = row["beta"] - ref["beta"]
+            row["beta_minus_sticky_se"] = math.hypot(row["beta_se"], ref["beta_se"])
+            row["amplitude_over_sticky"] = row["amplitude"] / ref["amplitude"]
+        key = (row["regularization"], row["value"], row["n"], row["alpha"])
+        ref_key = (*base, row["n"], row["alpha"])
+        if row["gas"] == INELASTIC and key != ref_key and ref_key in per_seed:
+            d, d_se, d_count = paired(per_seed[key], per_seed[ref_key])
+            row.update({"paired_with": f"{base[0]} {base[1]:g}", "paired_diff": d, "paired_diff_se": d_se, "paired_seeds": d_count})
+    exponents = pd.DataFrame(rows)
+    for col in ("beta_minus_sticky", "beta_minus_sticky_se", "amplitude_over_sticky", "paired_with", "paired_diff", "paired_diff_se", "paired_seeds"):
+        if col not in exponents:
+            exponents[col] = math.nan
+    profile = pd.concat(profiles, ignore_index=True) if profiles else pd.DataFrame(
+        columns=["regularization", "value", "alpha", "n", "seed", "t_omega0", "grain", "x", "v", "v_scaled"])
+    return {"exponents": exponents, "curves": pd.concat(curves, ignore_index=True),
+            "clusters": pd.concat(clusters, ignore_index=True), "profile": profile}
+
+
+def _finite(x):
+    return None if x is None or (isinstance(x, float) and not math.isfinite(x)) else x
 
 
 def summarise(tables):
     le = tables["exponents"]
-    return {"beta_theory": BETA_STICKY, "decades": float(le["decades"].iloc[0]),
-            "rows": le[["t_c", "alpha", "beta", "beta_se", "t_from", "t_to", "regularized_fraction"]].to_dict("records")}
+    keep = ["gas", "regularization", "value", "alpha", "n", "seeds", "beta", "beta_se", "t_from", "t_to", "start_haff_times", "in_late_regime",
+            "beta_minus_sticky", "beta_minus_sticky_se", "amplitude", "amplitude_se", "amplitude_over_sticky", "mass_exponent", "mass_exponent_se",
+            "paired_diff", "paired_diff_se", "regularized_fraction", "run_seconds"]
+    rows = [{k: _finite(v.item() if hasattr(v, "item") else v) for k, v in r.items()} for r in le[keep].to_dict("records")]
+    return {"beta_theory": BETA_STICKY, "decades": float(le["decades"].iloc[0]), "rows": rows}
 
 
 def _pm(x, e, digits=3):
-    return f"{x:.{digits}f} ± {e:.{digits}f}" if math.isfinite(e) else f"{x:.{digits}f}"
+    if x is None:
+        return "–"
+    return f"{x:.{digits}f} ± {e:.{digits}f}" if e is not None else f"{x:.{digits}f}"
 
 
 def render(s):
-    rows = s["rows"]
-    alphas = sorted({r["alpha"] for r in rows})
-    lines = [f"Late cooling T ~ t^(−β) over the last {s['decades']:g} decade(s) of t each run reached (Ben-Naim et al.: β = 2/3):", "",
-             "| t_c (TC) | " + " | ".join(f"α = {a:g}" for a in alphas) + " |", "|---|" + "---:|" * len(alphas)]
-    for t_c in sorted({r["t_c"] for r in rows}):
-        cells = [f"{t_c:g}"]
-        for a in alphas:
-            r = [x for x in rows if x["t_c"] == t_c and x["alpha"] == a][0]
-            cells.append(f"{_pm(r['beta'], r['beta_se'])} (t ω0 {r['t_from']:.3g}–{r['t_to']:.3g}; {100 * r['regularized_fraction']:.0f}% elastic)")
-        lines.append("| " + " | ".join(cells) + " |")
+    lines = [f"Late cooling T ~ t^(−β) on a ring, fitted per seed over the last {s['decades']:g} decades of t ω0 before t_end; "
+             f"Ben-Naim et al.: β = 2/3, as for the sticky gas (ballistic aggregation) at equal n:", "",
+             "| gas | α | β | β − β_sticky | T t^(2/3)/T0 | cluster mass ~ t^z: z | t ω0 | seeds |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in s["rows"]:
+        gas = "sticky gas" if r["gas"] == STICKY else f"{r['regularization']} {r['value']:g}"
+        alpha = "–" if r["alpha"] is None else f"{r['alpha']:g}"
+        beta = _pm(r["beta"], r["beta_se"])
+        if r.get("paired_diff") is not None:
+            beta += f" (paired Δβ {_pm(r['paired_diff'], r['paired_diff_se'])})"
+        if not r["in_late_regime"]:
+            beta += " (window in the Haff regime)"
+        lines.append(f"| {gas} | {alpha} | {beta} | {_pm(r['beta_minus_sticky'], r['beta_minus_sticky_se'])} | "
+                     f"{_pm(r['amplitude'], r['amplitude_se'])} | {_pm(r['mass_exponent'], r['mass_exponent_se'], 2)} | "
+                     f"{r['t_from']:.3g}–{r['t_to']:.3g} | {r['seeds']} |")
     return "\n".join(lines)
 
 
 def plot(tables, outputs, style):
-    from ..plots.physics import physical_time
+    from ..plots.late import late_regime
 
-    physical_time(tables["curves"], tables["exponents"], outputs["physical_time"])
+    late_regime(tables["exponents"], tables["curves"], tables["clusters"], tables["profile"], outputs["late_regime"])

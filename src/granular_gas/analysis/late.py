@@ -1,0 +1,93 @@
+"""Estimators of the late-time regime: power laws in physical time fitted over
+a window set in advance, cluster masses from a gap rule, and the statistics
+over seeds (plain and paired).
+
+Time is measured in initial collision times, ``s = t omega0`` with
+``omega0 = (n/L) <|v_i - v_j|>`` at t = 0 (:func:`.physics.initial_collision_frequency`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .physics import initial_collision_frequency
+
+
+def fit_window(s_end, decades):
+    """The fit window of a run that ended at ``s_end``: its last ``decades`` decades of t."""
+    return float(s_end) * 10.0 ** -float(decades), float(s_end)
+
+
+def power_law(s, y, lo, hi):
+    """Least-squares slope of ``y`` (a log) against ln s over ``lo <= s <= hi``
+    and the number of points used (nan if fewer than 3)."""
+    s = np.asarray(s, float)
+    y = np.asarray(y, float)
+    m = (s >= lo * (1 - 1e-12)) & (s <= hi * (1 + 1e-12)) & (s > 0) & np.isfinite(y)
+    if m.sum() < 3:
+        return math.nan, int(m.sum())
+    return float(np.polyfit(np.log(s[m]), y[m], 1)[0]), int(m.sum())
+
+
+def mean_se(values):
+    """Mean, standard error over seeds (nan for one seed) and count, ignoring nan."""
+    v = np.asarray([x for x in values if np.isfinite(x)], float)
+    if v.size == 0:
+        return math.nan, math.nan, 0
+    se = float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else math.nan
+    return float(v.mean()), se, int(v.size)
+
+
+def paired(a, b):
+    """Mean and standard error of ``a[seed] - b[seed]`` over the seeds both have."""
+    common = sorted(set(a) & set(b))
+    return mean_se([a[k] - b[k] for k in common])
+
+
+def run_curve(run):
+    """(s, ln T/T0, tau) of an engine run, with its final state appended when the
+    run went on past its last record (a run ending at t_end)."""
+    omega0 = initial_collision_frequency(run.attrs)
+    t = np.asarray(run["t"].values, float)
+    ln_t = np.asarray(run["ln_T"].values, float)
+    tau = np.asarray(run["tau"].values, float)
+    ln_t0 = ln_t[0]
+    final_t = float(run.attrs.get("final_t", math.nan))
+    if math.isfinite(final_t) and final_t > t[-1]:
+        t = np.append(t, final_t)
+        ln_t = np.append(ln_t, float(run.attrs["final_ln_T"]))
+        tau = np.append(tau, float(run.attrs.get("final_tau", math.nan)))
+    return t * omega0, ln_t - ln_t0, tau
+
+
+def cluster_count(gap, mean_gap, gap_fraction):
+    """Clusters on a ring: every gap above ``gap_fraction * mean_gap`` separates two
+    (every grain belongs to one; at least one cluster)."""
+    return max(1, int(np.count_nonzero(np.asarray(gap) > gap_fraction * mean_gap)))
+
+
+def cluster_masses(gap, mean_gap, gap_fraction):
+    """Number of clusters, mean mass n/clusters and mass-weighted mean mass sum m^2 / n of a ring's gaps."""
+    gap = np.asarray(gap, float)
+    n = gap.size
+    cut = np.flatnonzero(gap > gap_fraction * mean_gap)
+    if cut.size <= 1:
+        return 1, float(n), float(n)
+    sizes = np.diff(np.append(cut, cut[0] + n))  # grains from one cut to the next, around the ring
+    return int(cut.size), float(n / cut.size), float(np.sum(sizes.astype(float) ** 2) / n)
+
+
+def ring_gaps(x, length):
+    """Gaps of sorted positions on a ring, the last across the seam."""
+    x = np.asarray(x, float)
+    return np.append(np.diff(x), x[0] + length - x[-1])
+
+
+def on_grid(s, y, grid):
+    """``y`` interpolated linearly in ln s onto ``grid`` (nan outside the run's range)."""
+    s = np.asarray(s, float)
+    m = s > 0
+    out = np.interp(np.log(grid), np.log(s[m]), np.asarray(y, float)[m], left=np.nan, right=np.nan)
+    return out
