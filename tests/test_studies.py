@@ -128,28 +128,33 @@ def test_chaos_rate_equals_the_prediction_when_both_are_exact():
     assert math.isnan(s["alphas"][0]["tau_parted"]) and s["alphas"][0]["initial_rate"] == pytest.approx(rate)
 
 
-def _late_runs(alpha, beta, seeds, delta=1e-2, n=1000, s_end=1e4, mass_exponent=BETA_STICKY):
-    """Ring runs with T/T0 = (t omega0)^(-beta) for t omega0 > 1, snapshots whose
-    clusters (gaps above 0.1 L/n) have mean mass (t omega0)^mass_exponent, and a final state."""
+def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent=BETA_STICKY):
+    """Ring runs with T/T0 = (t omega0)^(-beta) for t omega0 > 1, and snapshots and
+    a final state of clusters of mass (t omega0)^mass_exponent: gaps of 1e-6
+    inside, velocities constant per cluster in the pattern +1 +1 -1 -1 (no
+    correlation between neighbouring clusters)."""
     omega0 = 2.0 / 3.0  # uniform start, L = n
     s = np.concatenate([[0.0], np.geomspace(1e-2, s_end / 2, 120)])
     tau = s.copy()  # tau = t omega0 here
     ln_T = math.log(1 / 3) - beta * np.log(np.maximum(s, 1.0))
     snap_tau = np.array([10.0, 100.0, 1000.0])
 
-    def gaps(sv):
-        clusters = max(1, int(round(n / sv**mass_exponent)))
+    def state(sv):
+        m = max(1, int(round(sv**mass_exponent)))
         g = np.full(n, 1e-6)
-        g[np.linspace(0, n - 1, clusters).astype(int)] = (n - (n - clusters) * 1e-6) / clusters
-        return g
+        g[m - 1 :: m] = 1.0
+        g *= n / g.sum()
+        v = np.array([1.0, 1.0, -1.0, -1.0])[(np.arange(n) // m) % 4]
+        return g, v
 
     out = []
     for k in seeds:
-        g_final = gaps(s_end)
+        g_final, v_final = state(s_end)
         x_final = np.concatenate([[0.0], np.cumsum(g_final[:-1])])
+        snaps = [state(v) for v in snap_tau]
         r = run(k, n=n, alpha=alpha, boundary="periodic", regularization="cutoff", tau=tau, ln_T=ln_T, t=s / omega0,
-                gap=(("snapshot_tau", "pair"), np.stack([gaps(v) for v in snap_tau])), snapshot_tau_coord=("snapshot_tau", snap_tau),
-                x_final=("grain", x_final), v_final=("grain", np.sin(np.arange(n))),
+                gap=(("snapshot_tau", "pair"), np.stack([g for g, _ in snaps])), v=(("snapshot_tau", "grain"), np.stack([v for _, v in snaps])),
+                snapshot_tau_coord=("snapshot_tau", snap_tau), x_final=("grain", x_final), v_final=("grain", v_final),
                 zero_time_collisions=("tau", np.zeros(s.size, int)))
         r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - beta * math.log(s_end),
                         "final_tau": s_end, "delta": delta})
@@ -157,7 +162,7 @@ def _late_runs(alpha, beta, seeds, delta=1e-2, n=1000, s_end=1e4, mass_exponent=
     return out
 
 
-def _sticky_table(beta, seeds, n=1000, s_end=1e4):
+def _sticky_table(beta, seeds, n=20000, s_end=1e4):
     s = np.concatenate([[0.0], np.geomspace(1e-2, s_end, 61)])
     rows = []
     for k in seeds:
@@ -184,8 +189,10 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     b = e.loc[("inelastic", 1e-2, 0.9)]
     # T t^(2/3) is flat at 1 for beta = 2/3: equal amplitudes
     assert b["amplitude"] == pytest.approx(1.0, rel=1e-6) and b["amplitude_over_sticky"] == pytest.approx(1.0, rel=1e-6)
-    # the gap rule recovers the cluster masses of the snapshots (rounding: a few per cent)
+    # the velocity-correlation mass recovers the cluster masses (rounding and the ring's ends: a few per cent)
     assert b["mass_exponent"] == pytest.approx(BETA_STICKY, abs=0.03)
+    assert b["mass_end"] == pytest.approx(1e4 ** BETA_STICKY, rel=0.03)
+    assert b["gap_mean_mass_end"] == pytest.approx(20000 / (20000 // 464), rel=0.01)
     # the variant is paired with the scene's own regularisation by seed: identical runs differ by 0
     v = e.loc[("inelastic", 3e-3, 0.9)]
     assert v["paired_diff"] == pytest.approx(0.0, abs=1e-12) and v["paired_seeds"] == 3
@@ -193,7 +200,7 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     curves = tables["curves"]
     flat = curves[(curves["gas"] == "sticky") & (curves["t_omega0"] > 1.0)]
     np.testing.assert_allclose(flat["compensated"], 1.0, rtol=1e-9)
-    assert set(tables["profile"]["alpha"]) == {0.7, 0.9} and tables["profile"]["grain"].max() == 999
+    assert set(tables["profile"]["alpha"]) == {0.7, 0.9} and tables["profile"]["grain"].max() == 9999
     text = late.render(late.summarise(tables))
     assert "0.600 ± 0.000" in text and "sticky gas" in text and "paired" in text
     # the figure, from the tables as the workflow stores them

@@ -79,6 +79,29 @@ def cluster_masses(gap, mean_gap, gap_fraction):
     return int(cut.size), float(n / cut.size), float(np.sum(sizes.astype(float) ** 2) / n)
 
 
+def correlation_mass(v):
+    """Grains moving together: twice the smallest lag k in grain index (linearly
+    interpolated) at which the velocity autocorrelation around the ring,
+    C(k) = <dv_i dv_(i+k)> / <dv^2> with dv = v - <v>, falls below 1/2.
+
+    It needs no threshold on gaps or velocities (a cluster of the inelastic gas
+    with a velocity cutoff is no tight object: its grains spread at speeds of
+    order delta); for clusters of equal mass m moving independently it is m/2.
+    """
+    v = np.asarray(v, float)
+    dv = v - v.mean()
+    if dv.size < 2 or not np.any(dv):
+        return math.nan
+    f = np.fft.rfft(dv)
+    c = np.fft.irfft(f * np.conj(f), n=dv.size)
+    c = c / c[0]
+    below = np.flatnonzero(c[: dv.size // 2 + 1] < 0.5)
+    if below.size == 0:
+        return math.nan
+    k = int(below[0])
+    return 2.0 * float(k - 1 + (c[k - 1] - 0.5) / (c[k - 1] - c[k]))
+
+
 def ring_gaps(x, length):
     """Gaps of sorted positions on a ring, the last across the seam."""
     x = np.asarray(x, float)

@@ -38,10 +38,11 @@ def late_regime(exponents, curves, clusters, profile, outputs):
         cl = clusters[sel(clusters)]
         if len(cl):
             if gas == "sticky":
-                g = cl.groupby("t_omega0")["mean_mass"].mean()
-                mass.loglog(g.index, g.values, color=c, lw=1.4, label="sticky gas")
+                g = cl.groupby("t_omega0")["mass"].mean()
+                mass.loglog(g.index, g.values, color=c, lw=1.4, label=f"sticky gas, n / clusters: z = {row['mass_exponent']:.2f}")
             else:
-                mass.loglog(cl["t_omega0"], cl["mean_mass"], "o" if own else "x", color=c, ms=3.5, ls="none", label=_label(row))
+                mass.loglog(cl["t_omega0"], cl["mass"], "o" if own else "x", color=c, ms=3.5, ls="none",
+                            label=f"{_label(row)}: z = {row['mass_exponent']:.2f}")
         if np.isfinite(row["t_from"]):
             comp.axvspan(row["t_from"], row["t_to"], color="0.85", alpha=0.15, lw=0)
     comp.set_xlabel("t ω0 (initial collision times)")
@@ -52,8 +53,8 @@ def late_regime(exponents, curves, clusters, profile, outputs):
     s = np.geomspace(max(1.0, float(clusters["t_omega0"].min())), float(clusters["t_omega0"].max()), 20)
     mass.loglog(s, s ** BETA_STICKY, color="0.5", ls=":", lw=0.8, label="t^(2/3)")
     mass.set_xlabel("t ω0")
-    mass.set_ylabel("mean cluster mass n / clusters")
-    mass.set_title("clusters: the sticky gas's, and gaps > a fraction of L/n in the inelastic gas", fontsize=8)
+    mass.set_ylabel("cluster mass (grains)")
+    mass.set_title("sticky gas: n / clusters; inelastic: grains moving together\n(2 × the lag where the velocity correlation falls to 1/2); z: fit of mass ~ t^z", fontsize=8)
     mass.legend(fontsize=6)
     groups = list(dict.fromkeys(zip(profile["regularization"], profile["value"], profile["alpha"])))
     pc = colours(len(groups))

@@ -25,7 +25,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..analysis.late import cluster_masses, fit_window, mean_se, on_grid, paired, power_law, ring_gaps, run_curve
+from ..analysis.late import cluster_masses, correlation_mass, fit_window, mean_se, on_grid, paired, power_law, ring_gaps, run_curve
 from ..output import open_run
 from ..theory import BETA_STICKY, K_UNIFORM
 
@@ -65,6 +65,14 @@ def load(inputs, groups):
 
 
 # -- per seed -------------------------------------------------------------------
+def _masses(s, gap, v, mean_gap, gap_fraction):
+    """Cluster measures of one state: the compared mass is the velocity-correlation
+    mass; the gap rule's n / clusters is kept beside it (it depends on its threshold)."""
+    clusters, mean_mass, weighted = cluster_masses(gap, mean_gap, gap_fraction)
+    return {"t_omega0": s, "mass": correlation_mass(v), "measure": "velocity correlation", "clusters": clusters,
+            "gap_mean_mass": mean_mass, "gap_weighted_mass": weighted}
+
+
 def _inelastic_seed(run, decades, gap_fraction):
     """Curve, fit and cluster masses of one engine run."""
     s, ln_rel, tau = run_curve(run)
@@ -81,9 +89,9 @@ def _inelastic_seed(run, decades, gap_fraction):
             if st <= 0:
                 continue
             ss = float(np.exp(np.interp(math.log(st), np.log(tau[ok]), np.log(s[ok]))))
-            masses.append((ss, *cluster_masses(run["gap"].values[k], mean_gap, gap_fraction)))
+            masses.append(_masses(ss, run["gap"].values[k], run["v"].values[k], mean_gap, gap_fraction))
     if "x_final" in run:
-        masses.append((float(s[-1]), *cluster_masses(ring_gaps(run["x_final"].values, length), mean_gap, gap_fraction)))
+        masses.append(_masses(float(s[-1]), ring_gaps(run["x_final"].values, length), run["v_final"].values, mean_gap, gap_fraction))
     return {"s": s, "ln_rel": ln_rel, "beta": -slope, "points": points, "lo": lo, "hi": hi,
             "amplitude": float(np.exp(np.mean(ln_rel[m] + BETA_STICKY * np.log(s[m])))) if m.any() else math.nan,
             "masses": masses}
@@ -96,7 +104,8 @@ def _sticky_seed(table, decades):
     lo, hi = fit_window(s[-1], decades)
     slope, points = power_law(s, ln_rel, lo, hi)
     m = (s >= lo) & (s <= hi)
-    masses = [(float(a), int(c), float(b), math.nan) for a, b, c in zip(s, table["mean_mass"].values, table["clusters"].values) if a > 0]
+    masses = [{"t_omega0": float(a), "mass": float(b), "measure": "n / clusters", "clusters": int(c), "gap_mean_mass": math.nan,
+               "gap_weighted_mass": math.nan} for a, b, c in zip(s, table["mean_mass"].values, table["clusters"].values) if a > 0]
     return {"s": s, "ln_rel": ln_rel, "beta": -slope, "points": points, "lo": lo, "hi": hi,
             "amplitude": float(np.exp(np.mean(ln_rel[m] + BETA_STICKY * np.log(s[m])))) if m.any() else math.nan,
             "masses": masses}
@@ -111,7 +120,7 @@ def _point(label, seeds, decades):
     mass_exp = {}
     for k, r in seeds.items():
         if r["masses"]:
-            ms = np.array([(a, b) for a, _, b, *_ in r["masses"]])
+            ms = np.array([(m["t_omega0"], m["mass"]) for m in r["masses"]])
             mass_exp[k] = power_law(ms[:, 0], np.log(ms[:, 1]), r["lo"], r["hi"])[0]
     z, z_se, _ = mean_se(list(mass_exp.values()))
     row = {"gas": gas, "regularization": model, "value": value, "alpha": alpha, "n": n, "seeds": count,
@@ -120,7 +129,9 @@ def _point(label, seeds, decades):
            "fit_points": int(np.min([r["points"] for r in seeds.values()])),
            "start_haff_times": float(np.mean([r["lo"] for r in seeds.values()]) * (1 - alpha * alpha)) if math.isfinite(alpha) else math.inf,
            "amplitude": amp, "amplitude_se": amp_se, "mass_exponent": z, "mass_exponent_se": z_se,
-           "mean_mass_end": float(np.mean([r["masses"][-1][2] for r in seeds.values() if r["masses"]])) if any(r["masses"] for r in seeds.values()) else math.nan}
+           "mass_end": float(np.mean([r["masses"][-1]["mass"] for r in seeds.values() if r["masses"]])) if any(r["masses"] for r in seeds.values()) else math.nan,
+           "mass_measure": next((r["masses"][0]["measure"] for r in seeds.values() if r["masses"]), ""),
+           "gap_mean_mass_end": float(np.mean([r["masses"][-1]["gap_mean_mass"] for r in seeds.values() if r["masses"]])) if any(r["masses"] for r in seeds.values()) else math.nan}
     top = min(r["s"][-1] for r in seeds.values())
     grid = np.geomspace(CURVE_FIRST, top, max(2, int(round(CURVE_POINTS_PER_DECADE * math.log10(top / CURVE_FIRST))) + 1))
     ys = np.array([on_grid(r["s"], r["ln_rel"], grid) for r in seeds.values()])
@@ -129,9 +140,8 @@ def _point(label, seeds, decades):
                           "T_rel": np.exp(ys.mean(axis=0)), "compensated": comp.mean(axis=0),
                           "compensated_se": comp.std(axis=0, ddof=1) / math.sqrt(len(ys)) if len(ys) > 1 else np.nan,
                           "haff_rel": (1 + 0.5 * K_UNIFORM * (1 - alpha * alpha) * grid) ** -2.0 if gas == INELASTIC else np.nan})
-    clusters = pd.DataFrame([{"gas": gas, "regularization": model, "value": value, "alpha": alpha, "n": n, "seed": k,
-                              "t_omega0": a, "clusters": c, "mean_mass": b, "weighted_mass": w}
-                             for k, r in seeds.items() for a, c, b, w in r["masses"]])
+    clusters = pd.DataFrame([{"gas": gas, "regularization": model, "value": value, "alpha": alpha, "n": n, "seed": k, **m}
+                             for k, r in seeds.items() for m in r["masses"]])
     return row, curve, clusters
 
 
@@ -205,7 +215,7 @@ def _finite(x):
 def summarise(tables):
     le = tables["exponents"]
     keep = ["gas", "regularization", "value", "alpha", "n", "seeds", "beta", "beta_se", "t_from", "t_to", "start_haff_times", "in_late_regime",
-            "beta_minus_sticky", "beta_minus_sticky_se", "amplitude", "amplitude_se", "amplitude_over_sticky", "mass_exponent", "mass_exponent_se",
+            "beta_minus_sticky", "beta_minus_sticky_se", "amplitude", "amplitude_se", "amplitude_over_sticky", "mass_exponent", "mass_exponent_se", "mass_end",
             "paired_diff", "paired_diff_se", "regularized_fraction", "run_seconds"]
     rows = [{k: _finite(v.item() if hasattr(v, "item") else v) for k, v in r.items()} for r in le[keep].to_dict("records")]
     return {"beta_theory": BETA_STICKY, "decades": float(le["decades"].iloc[0]), "rows": rows}
@@ -220,13 +230,13 @@ def _pm(x, e, digits=3):
 def render(s):
     lines = [f"Late cooling T ~ t^(−β) on a ring, fitted per seed over the last {s['decades']:g} decades of t ω0 before t_end; "
              f"Ben-Naim et al.: β = 2/3, as for the sticky gas (ballistic aggregation) at equal n:", "",
-             "| gas | α | β | β − β_sticky | T t^(2/3)/T0 | cluster mass ~ t^z: z | t ω0 | seeds |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+             "| gas | α | β | β − β_sticky | (T/T0)(t ω0)^(2/3) | cluster mass ~ t^z: z | t ω0 | seeds |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in s["rows"]:
         gas = "sticky gas" if r["gas"] == STICKY else f"{r['regularization']} {r['value']:g}"
         alpha = "–" if r["alpha"] is None else f"{r['alpha']:g}"
         beta = _pm(r["beta"], r["beta_se"])
         if r.get("paired_diff") is not None:
-            beta += f" (paired Δβ {_pm(r['paired_diff'], r['paired_diff_se'])})"
+            beta += f" (paired Δβ {_pm(r['paired_diff'], r['paired_diff_se'], 4)})"
         if not r["in_late_regime"]:
             beta += " (window in the Haff regime)"
         lines.append(f"| {gas} | {alpha} | {beta} | {_pm(r['beta_minus_sticky'], r['beta_minus_sticky_se'])} | "
