@@ -34,7 +34,7 @@ ensembles:
   ladder: {n: [100, 1000], min_seeds: 3}
   ladder_gauss: {n: [100, 1000], min_seeds: 3}
   chaos: {n: [10000], min_seeds: 2}
-  late: {alpha: [0.7], n: [2000], min_seeds: 2, collision_times: 1000, record: {temperature: {log_points: 150, first: 0.01}, snapshot: [10, 100, 1000]}}
+  late: {alpha: [0.7], n: [2000], min_seeds: 2, collision_times: 1000, record: {temperature: {log_points: 150, first: 0.01}, snapshot: [10, 30, 100, 300, 1000]}}
   shape: {alpha: [0.9, 0.99], n: [5000], min_seeds: 2}
 figures:
   temperature: {n: 1000}
