@@ -221,6 +221,26 @@ def test_late_flags_a_window_in_the_haff_regime():
     assert not row["in_late_regime"] and "Haff regime" in late.render(late.summarise(tables))
 
 
+def test_ensembles_end_at_collision_times():
+    from granular_gas.analysis.physics import initial_collision_frequency
+    from granular_gas.params import RunParameters
+    from granular_gas.workflow import omega0, run_parameters
+
+    for init in ("uniform", "gaussian"):
+        ens = {"boundary": "periodic", "init": init, "length_per_grain": 2.5, "collision_times": 100.0, "tau_end": 1e4,
+               "seed_stream": "x", "record": {"temperature": {"log_points": 10, "first": 0.1}, "final_state": True}}
+        w = initial_collision_frequency({"n": 40, "length": 100.0, "v_max": 1.0, "init": init})
+        assert omega0(ens, 40) == pytest.approx(w, rel=1e-12)
+        p = run_parameters(ens, 40, 0.9, 0)
+        assert p["t_end"] == pytest.approx(100.0 / w) and p["tau_end"] == 1e4 and p["final_state"]
+        RunParameters(**p)
+    alone = dict(ens, tau_end=None, record={"snapshot": [1.0, 10.0]})
+    p = run_parameters(alone, 40, 0.9, 0)
+    assert p["tau_end"] is None and p["snapshot_tau"] == [1.0, 10.0]
+    with pytest.raises(ValueError, match="tau_end"):
+        run_parameters(dict(alone, record={"temperature": {"points": 5}}), 40, 0.9, 0)
+
+
 def test_late_sticky_runs_a_small_ring():
     table = late.run_sticky([dict(n=200, length=200.0, seeds=[1, 2], omega0=2 / 3, collision_times=100.0)], record_points=20)
     assert sorted(table["seed"].unique()) == [1, 2] and len(table) == 2 * 21

@@ -113,10 +113,13 @@ def stream_seed(stream, n, alpha, seed):
 
 
 def omega0(ens, n):
-    """The initial collision frequency (n/L) <|v_i - v_j|> of an ensemble's runs (v_max = 1)."""
-    from .analysis.physics import initial_collision_frequency
-
-    return initial_collision_frequency({"n": n, "length": float(ens["length_per_grain"]) * n, "v_max": 1.0, "init": ens["init"]})
+    """The initial collision frequency (n/L) <|v_i - v_j|> of an ensemble's runs
+    (v_max = 1): 2/3 for the uniform start, 2/sqrt(3 pi) for the Gaussian.  The
+    same as :func:`granular_gas.analysis.physics.initial_collision_frequency`
+    (a test says so), not imported from there so that the studies importing
+    this module do not depend on the analysis code."""
+    g = 2.0 / 3.0 if ens["init"] == "uniform" else 2.0 / math.sqrt(3.0 * math.pi)
+    return g / float(ens["length_per_grain"])
 
 
 def t_end(ens, n):
