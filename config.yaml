@@ -133,10 +133,10 @@ ensembles:
     # checks that the exponent does not depend on it.
     regularization: cutoff
     delta: 1.0e-2
+    final_state: true              # the velocity profile and cluster masses at t_end
     record:
       temperature: {log_points: 300, first: 0.01}
       snapshot: [1, 3, 10, 30, 100, 300, 1000, 3000, 10000, 30000]   # cluster masses (only those reached by t_end)
-      final_state: true            # the velocity profile at t_end
   shape:
     description: The velocity distribution's shape at equal cooling stages for several alpha (TC past collapses)
     boundary: walls

@@ -228,7 +228,7 @@ def test_ensembles_end_at_collision_times():
 
     for init in ("uniform", "gaussian"):
         ens = {"boundary": "periodic", "init": init, "length_per_grain": 2.5, "collision_times": 100.0, "tau_end": 1e4,
-               "seed_stream": "x", "record": {"temperature": {"log_points": 10, "first": 0.1}, "final_state": True}}
+               "seed_stream": "x", "final_state": True, "record": {"temperature": {"log_points": 10, "first": 0.1}}}
         w = initial_collision_frequency({"n": 40, "length": 100.0, "v_max": 1.0, "init": init})
         assert omega0(ens, 40) == pytest.approx(w, rel=1e-12)
         p = run_parameters(ens, 40, 0.9, 0)

@@ -155,7 +155,7 @@ def run_parameters(ens, n, alpha, seed):
     )
     if ens.get("collision_times") is not None:
         kw["t_end"] = t_end(ens, n)
-    if rec.get("final_state"):
+    if ens.get("final_state"):
         kw["final_state"] = True
     if ens.get("wall_alpha") is not None:
         kw["wall_alpha"] = float(ens["wall_alpha"])

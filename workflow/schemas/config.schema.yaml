@@ -52,6 +52,7 @@ properties:
         t_c: {type: number, exclusiveMinimum: 0, description: TC model contact time (physical time units).}
         delta: {type: number, exclusiveMinimum: 0, description: Velocity cutoff (physical velocity units).}
         on_collapse: {enum: [stop, continue], default: stop, description: What a run does at a detected collapse.}
+        final_state: {type: boolean, default: false, description: "Also store each run's final positions and velocities (x_final, v_final)."}
         record:
           type: object
           additionalProperties: false
@@ -63,7 +64,6 @@ properties:
             moments: {$ref: "#/$defs/grid"}
             histogram_bins: {type: integer, minimum: 1, default: 80}
             histogram_range: {type: number, exclusiveMinimum: 0, default: 4.0, description: "Histograms of v/sqrt(T) on [-range, range]."}
-            final_state: {type: boolean, default: false, description: "Also store the final positions and velocities (x_final, v_final)."}
       oneOf:
         - required: [tau_end]
         - required: [haff_times]
