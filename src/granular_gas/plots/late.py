@@ -17,7 +17,7 @@ def _label(row):
 def late_regime(exponents, curves, clusters, profile, outputs):
     """(a) T t^(2/3) against t omega0 for every alpha and the sticky gas, (b) the
     mean cluster mass, (c, d) the final velocity profile against position and grain index."""
-    fig, axes = figure(2, 2, figsize=(9.0, 7.0))
+    fig, axes = figure(2, 2, figsize=(9.5, 9.5))
     (comp, mass), (vx, vi) = axes
     base = exponents[exponents["gas"] == "inelastic"].iloc[0]
     keys = list(dict.fromkeys(zip(exponents["gas"], exponents["regularization"], exponents["value"].fillna(-1), exponents["alpha"].fillna(-1))))
@@ -49,13 +49,14 @@ def late_regime(exponents, curves, clusters, profile, outputs):
     comp.set_ylabel("(T/T0) (t ω0)^(2/3)")
     comp.set_title("T t^(2/3): flat in the sticky-gas regime (shaded: fit windows; dotted: Haff)", fontsize=8)
     comp.set_ylim(bottom=max(1e-2, float(np.nanmin(curves["compensated"])) * 0.8))
-    comp.legend(fontsize=6)
+    below = dict(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=6, ncol=2, frameon=False)
+    comp.legend(**below)
     s = np.geomspace(max(1.0, float(clusters["t_omega0"].min())), float(clusters["t_omega0"].max()), 20)
     mass.loglog(s, s ** BETA_STICKY, color="0.5", ls=":", lw=0.8, label="t^(2/3)")
     mass.set_xlabel("t ω0")
     mass.set_ylabel("cluster mass (grains)")
     mass.set_title("sticky gas: n / clusters; inelastic: grains moving together\n(2 × the lag where the velocity correlation falls to 1/2); z: fit of mass ~ t^z", fontsize=8)
-    mass.legend(fontsize=6)
+    mass.legend(**below)
     groups = list(dict.fromkeys(zip(profile["regularization"], profile["value"], profile["alpha"])))
     pc = colours(len(groups))
     for k, (g, c) in enumerate(zip(groups, pc)):
@@ -68,7 +69,8 @@ def late_regime(exponents, curves, clusters, profile, outputs):
     vi.set_xlabel("grain index")
     for ax in (vx, vi):
         ax.set_ylabel("v / √T at t_end")
-        ax.legend(fontsize=6, markerscale=5)
+    vx.legend(**{**below, "ncol": 1}, markerscale=5)
+    vi.legend(**{**below, "ncol": 1})
     vx.set_title("velocity profile at t_end: a sawtooth (ramps ending in shocks)", fontsize=8)
     vi.set_title("the same against grain index: clusters are plateaus", fontsize=8)
     fig.suptitle("The late-time regime of the 1D inelastic gas against ballistic aggregation (Ben-Naim et al. 1999)", fontsize=9)
