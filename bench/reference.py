@@ -52,11 +52,13 @@ def paper_numpy(x, v, length, alpha, max_events):
     return coll, walls, float(np.dot(v, v))
 
 
-def heapq_python(x, v, length, alpha, max_events, state=False):
+def heapq_python(x, v, length, alpha, max_events, state=False, trace=None):
     """Run ``max_events`` events; return (collisions, wall hits, sum v^2).
 
     With ``state=True`` also the positions and velocities at the time of the
-    last event (absolute positions, as a plain engine keeps them).
+    last event (absolute positions, as a plain engine keeps them).  A list
+    given as ``trace`` receives the slot of every event (0: the wall at 0,
+    s in 1..n-1: the pair (s-1, s), n: the wall at L).
     """
     x = [float(u) for u in x]
     v = [float(u) for u in v]
@@ -98,6 +100,8 @@ def heapq_python(x, v, length, alpha, max_events, state=False):
         if ver != version[s]:
             continue
         events += 1
+        if trace is not None:
+            trace.append(s)
         if s == 0 or s == n:
             i = 0 if s == 0 else n - 1
             x[i] = 0.0 if s == 0 else length
