@@ -34,11 +34,13 @@ ensembles:
     regularization: tc
     # t_c in physical time (units L/n / v_max = 10 here); collisions of a grain
     # closer than this to its previous one are elastic (Luding & McNamara 1998).
-    # Chosen from the regularisation study (tables/regularization_convergence.csv):
-    # ln T, the cluster count and the cluster fraction agree within their errors
-    # for t_c from 1e-10 to 1e-6 and drift beyond 1e-4; 1e-8 sits two decades
-    # inside that plateau.  The velocity cutoff has no such plateau (below 1e-4
-    # positions still collapse, at 1e-4 most collisions are made elastic).
+    # From the paired regularisation study (tables/regularization_paired.csv,
+    # same initial states): ln T at equal physical time does not depend on t_c
+    # (|delta| <= 0.005 from 1e-10 to 1e-2); ln T at equal tau and the cluster
+    # fraction do, increasingly with t_c (+0.05 at 1e-6, +0.24 at 1e-4 in the
+    # fraction) and marginally even between 1e-10 and 1e-8 (-0.02 +- 0.01).
+    # 1e-8 is the smallest t_c that costs no extra run time; the clusters of
+    # figure 6 belong to the TC model at this t_c.
     t_c: 1.0e-8
     record:
       temperature: {points: 201}
