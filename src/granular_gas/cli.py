@@ -65,33 +65,35 @@ def _simulate_parser(sub):
         "T = <v^2>, tau = 2N/n (collisions per grain).",
     )
     g = p.add_argument_group("model")
-    g.add_argument("--n", type=int, help="number of grains (>= 1)")
+    g.add_argument("--n", type=int, help="number of grains (>= 1; required unless --restart gives the state)")
     g.add_argument("--length", type=float, default=1.0, help="line length L (> 0; default 1)")
     g.add_argument("--alpha", type=float, default=0.9, help="grain-grain restitution, in (0, 1] (default 0.9)")
     g.add_argument("--wall-alpha", type=float, help="wall restitution, in (0, 1] (default: alpha)")
-    g.add_argument("--boundary", default="walls", help="walls | periodic (default walls)")
+    g.add_argument("--boundary", default="walls", choices=("walls", "periodic"), help="reflecting walls or a ring (default walls)")
     g = p.add_argument_group("initial state")
     g.add_argument("--v-max", type=float, default=1.0, help="initial velocity scale (default 1)")
-    g.add_argument("--init", default="uniform", help="uniform | gaussian (same T0 = v_max^2/3)")
+    g.add_argument("--init", default="uniform", choices=("uniform", "gaussian"),
+                   help="velocities uniform in [-v_max, v_max] or Gaussian with the same T0 = v_max^2/3 (default uniform)")
     g.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    g.add_argument("--restart", help="start from the final state (x_final, v_final) of this netCDF file")
+    g.add_argument("--restart", help="start from the final state (x_final, v_final) of this netCDF file (default: a random start)")
     g = p.add_argument_group("stopping")
-    g.add_argument("--tau-end", type=float, help="stop at tau = 2N/n")
-    g.add_argument("--t-end", type=float, help="stop at physical time t")
-    g.add_argument("--max-events", type=int, help="stop after this many events")
-    g.add_argument("--wall-time", type=float, help="stop after this many seconds")
+    g.add_argument("--tau-end", type=float, help="stop at tau = 2N/n (default: none; give this or --t-end)")
+    g.add_argument("--t-end", type=float, help="stop at physical time t (default: none)")
+    g.add_argument("--max-events", type=int, help="stop after this many events (default: no limit)")
+    g.add_argument("--wall-time", type=float, help="stop after this many seconds (default: no limit)")
     g = p.add_argument_group("inelastic collapse")
-    g.add_argument("--regularization", default="none", help="none | tc | cutoff")
-    g.add_argument("--t-c", type=float, help="TC model: contact duration t_c (physical time)")
-    g.add_argument("--delta", type=float, help="velocity cutoff: relative speed below which collisions are elastic")
-    g.add_argument("--on-collapse", default="stop", help="stop | continue (default stop)")
+    g.add_argument("--regularization", default="none", choices=("none", "tc", "cutoff"),
+                   help="against inelastic collapse: the TC model (--t-c) or a velocity cutoff (--delta) (default none)")
+    g.add_argument("--t-c", type=float, help="TC model: a collision is elastic if either grain collided less than t_c ago (physical time; required with --regularization tc)")
+    g.add_argument("--delta", type=float, help="velocity cutoff: relative speed below which collisions are elastic (required with --regularization cutoff)")
+    g.add_argument("--on-collapse", default="stop", choices=("stop", "continue"), help="what a detected collapse does to the run (default stop)")
     g = p.add_argument_group("what to record")
-    g.add_argument("--record-tau", type=parse_grid, default=(), help="tau grid of the temperature series, e.g. 0:100:0.5")
-    g.add_argument("--snapshot-tau", type=parse_grid, default=(), help="tau of snapshots (x, v, gaps)")
-    g.add_argument("--histogram-tau", type=parse_grid, default=(), help="tau of velocity histograms")
-    g.add_argument("--histogram-bins", type=int, default=80)
-    g.add_argument("--histogram-range", type=float, default=4.0, help="histogram of v/sqrt(T) on [-r, r]")
-    g.add_argument("--moments-tau", type=parse_grid, default=(), help="tau of the molecular-chaos moments")
+    g.add_argument("--record-tau", type=parse_grid, default=(), help="tau grid of the temperature series, e.g. 0:100:0.5 or 0,1,5 (default: none)")
+    g.add_argument("--snapshot-tau", type=parse_grid, default=(), help="tau of snapshots (x, v, gaps) (default: none)")
+    g.add_argument("--histogram-tau", type=parse_grid, default=(), help="tau of histograms of v/sqrt(T) (default: none)")
+    g.add_argument("--histogram-bins", type=int, default=80, help="bins of each histogram (default 80)")
+    g.add_argument("--histogram-range", type=float, default=4.0, help="histograms of v/sqrt(T) on [-r, r] (default 4)")
+    g.add_argument("--moments-tau", type=parse_grid, default=(), help="tau of <c^2>, <c^4> and the molecular-chaos pair moments (default: none)")
     g.add_argument("--final-state", action="store_true", help="store the final x and v (for --restart)")
     p.add_argument("--out", required=True, help="output netCDF file (written atomically)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -147,6 +149,9 @@ def _simulate(args):
         return 1
     if not args.quiet:
         print(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}", file=sys.stderr)
+    if ds.attrs["status"] == "collapsed":
+        print("granular-gas: hint: to run past it, add --regularization tc --t-c 1e-8 (or --regularization cutoff --delta 1e-4),"
+              " or --on-collapse continue", file=sys.stderr)
     return 0
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import warnings
 
 import numpy as np
 
@@ -26,10 +27,14 @@ LN2 = math.log(2.0)
 # the event rate in internal time, and with it the queue's bucket width, steady.
 RENORM_BELOW = 2.0**-8
 
+class RunStoppedEarly(UserWarning):
+    """A run ended (a collapse, a budget) before some records it was asked for."""
+
+
 STATUS_MESSAGES = {
     "tau_end": "reached tau_end",
     "t_end": "reached t_end",
-    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; use regularization='tc' or 'cutoff', or on_collapse='continue')",
+    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; to go on, regularise it (TC model or a velocity cutoff) or continue past it)",
     "no_more_collisions": "no collision will ever happen again (grains at rest or all receding)",
     "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
     "event_budget": "stopped after max_events events",
@@ -507,4 +512,22 @@ class Run:
             if slow["detected"]:
                 ds.attrs["slow_collapse_tau"] = slow["onset_tau"]
                 ds.attrs["slow_collapse_t"] = slow["onset_t"]
+        missing = self.missing_records(ds)
+        ds.attrs["missing_records"] = "; ".join(missing) if missing else "none"
+        if missing:
+            warnings.warn(RunStoppedEarly(f"the run stopped ({ds.attrs['status']}) at tau = {ds.attrs['final_tau']:.6g} before "
+                                          + "; ".join(missing)), stacklevel=4)
         return ds
+
+    def missing_records(self, ds=None):
+        """What was asked for but not recorded because the run stopped first: ['snapshots at tau 40', ...]."""
+        p = self.p
+        out = []
+        for what, grid in (("temperature records", p.record_tau), ("snapshots", p.snapshot_tau),
+                           ("histograms", p.histogram_tau), ("moments", p.moments_tau)):
+            # a record at tau is taken when N reaches ceil(tau n / 2) (see _schedule)
+            lost = [t for t in grid if int(math.ceil(t * self.n / 2.0 - 1e-9)) > self.ncoll]
+            if lost:
+                shown = ", ".join(f"{t:g}" for t in lost[:5]) + (f" and {len(lost) - 5} more" if len(lost) > 5 else "")
+                out.append(f"{what} at tau {shown}")
+        return out

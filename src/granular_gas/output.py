@@ -122,7 +122,8 @@ def _global_attributes(run):
         "title": "Free cooling of a one-dimensional granular gas (event-driven simulation)",
         "source": f"granular-gas {__version__}",
         "code_digest": code_digest(),
-        "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} granular_gas.simulate",
+        "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} granular_gas.simulate; command: {_command_line()}",
+        "software": _versions(),
         "units_note": UNIT_NOTE,
         "temperature_convention": "T = <v^2> (twice the kinetic energy per grain); Haff: T = T0 exp(-2 gamma tau)",
         "parameters_hash": p.digest(),
@@ -170,6 +171,27 @@ def _global_attributes(run):
     for key, value in p.as_dict().items():
         attrs[key] = _attr(value)
     return attrs
+
+
+def _versions():
+    """The versions of Python and of every package the result depends on (provenance)."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    parts = [f"python {platform.python_version()}", f"granular-gas {__version__}"]
+    for name in ("numpy", "numba", "xarray", "netCDF4", "pandas"):
+        try:
+            parts.append(f"{name} {version(name)}")
+        except PackageNotFoundError:
+            parts.append(f"{name} not installed")
+    return "; ".join(parts)
+
+
+def _command_line():
+    import shlex
+    import sys
+
+    return " ".join(shlex.quote(a) for a in sys.argv) if sys.argv and sys.argv[0] else "(interactive)"
 
 
 def _status_message(status):
