@@ -73,3 +73,20 @@ def test_run_files_carry_their_software_and_command():
     for name in ("numpy", "numba", "xarray", "netCDF4", "granular-gas", "python"):
         assert name in ds.attrs["software"]
     assert "command:" in ds.attrs["history"]
+
+
+def test_a_run_does_not_depend_on_how_it_is_cut_into_kernel_calls(monkeypatch):
+    """The driver calls the kernel in chunks sized by wall-clock time; a stop at t_end
+    must not depend on where those chunks fall (it did, by an ulp, when the stop
+    time was recomputed against the moving clock origin between calls)."""
+    import numpy as np
+
+    import granular_gas.driver as D
+
+    finals = []
+    for seconds in (1.0, 1e-3):
+        monkeypatch.setattr(D, "CHUNK_SECONDS", seconds)
+        ds = gg.simulate(n=1000, length=1000.0, alpha=1.0, seed=1, t_end=1e4, final_state=True)
+        finals.append((ds.attrs["events"], ds["x_final"].values, ds["v_final"].values))
+    assert finals[0][0] == finals[1][0]
+    assert np.array_equal(finals[0][1], finals[1][1]) and np.array_equal(finals[0][2], finals[1][2])

@@ -174,6 +174,8 @@ class Run:
             sumv2 = float(np.dot(self.v, self.v))
         self.ef[E.E_SUMV2] = sumv2
         self.ef[E.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
+        # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
+        self.ef[E.E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
         self.ef[E.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
         self.epoch_start = sumv2
@@ -243,10 +245,10 @@ class Run:
         E.schedule_all(t, self.rec, self.pf, self.pk)
         Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
 
-    def _advance(self, n_target, budget, t_stop):
+    def _advance(self, n_target, budget):
         return E.advance(
             self.rec, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es, self.pf, self.pk,
-            n_target, budget, t_stop,
+            n_target, budget,
         )
 
     def _close_epoch(self):
@@ -406,7 +408,6 @@ class Run:
         start = time.perf_counter()
         last_report = start
         chunk = 1 << 16
-        t_stop_phys = p.t_end if p.t_end is not None else np.inf
         max_events = p.max_events if p.max_events is not None else np.iinfo(np.int64).max
 
         if p.tau_end is not None and p.t_end is None and self.n == 1 and p.tau_end > 0:
@@ -427,13 +428,9 @@ class Run:
                 break
             target = min(points[next_point] if next_point < len(points) else n_end, n_end)
             budget = int(min(chunk, max_events - self.events))
-            t_stop = np.inf
-            if np.isfinite(t_stop_phys):
-                # relative to the clock's origin (the kernel moves it along if it moves the origin)
-                t_stop = (math.ldexp(t_stop_phys, -self.k) - self.ef[E.E_ORIGIN_HI]) - self.ef[E.E_ORIGIN_LO]
             before = int(self.es[E.E_NCOLL] + self.es[E.E_NWALL])
             c0 = time.perf_counter()
-            status = self._advance(target, budget, t_stop)
+            status = self._advance(target, budget)
             elapsed = time.perf_counter() - c0
             self.events += int(self.es[E.E_NCOLL] + self.es[E.E_NWALL]) - before
             if status == E.ST_BUDGET:

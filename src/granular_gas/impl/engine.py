@@ -97,7 +97,8 @@ E_R_ACC = 6  # sum over collisions of g**2 / T_int (collision-averaged <g^2>/T)
 E_COLLAPSE_T = 7  # internal time of the collapse onset (relative to the origin)
 E_ORIGIN_HI = 8  # the clock's origin in internal units: the rounded sum ...
 E_ORIGIN_LO = 9  # ... and its rounding error (a two-double sum)
-E_NFLOAT = 10
+E_T_STOP = 10  # stop time (internal, relative to the origin; inf: none), kept here so that chunking cannot change it
+E_NFLOAT = 11
 # integer state ``es``
 E_NCOLL = 0  # grain-grain collisions N (tau = 2N/n)
 E_NWALL = 1  # wall collisions
@@ -242,11 +243,12 @@ def _any_nan_time(rec):
 
 
 @jit
-def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_stop):
+def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
     """Process events until one of the stop conditions; return a status code.
 
-    Stops before the event that would pass ``t_stop`` (internal time relative
-    to the origin at the call), after the collision that makes
+    Stops before the event that would pass ``ef[E_T_STOP]`` (internal time
+    relative to the origin; moved with it and scaled by renormalisation, so
+    the run does not depend on how it is cut into calls), after the collision that makes
     ``N == n_target``, after ``budget`` events, at a newly detected collapse,
     when no event is left, when the temperature needs renormalising, or at a
     non-finite state.  Every loop inside is bounded: the event loop by the
@@ -258,6 +260,7 @@ def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     done = 0
     idle = 0
     shift_tc = pk[P_REG] == REG_TC
+    t_stop = ef[E_T_STOP]
     while True:
         before = es[E_NCOLL] + es[E_NWALL]
         status = _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget - done, t_stop)
@@ -281,7 +284,8 @@ def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             return ST_NONFINITE if _any_nan_time(rec) else ST_NO_EVENTS
         if code == Q.SV_YEAR:
             if ef[E_T_NOW] >= ORIGIN_YEARS * rows.shape[0] * qf[Q.QF_WIDTH]:
-                t_stop -= shift_origin(rec, cold, ef, es, shift_tc)
+                ef[E_T_STOP] -= shift_origin(rec, cold, ef, es, shift_tc)
+                t_stop = ef[E_T_STOP]
                 Q.restart_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
             else:
                 Q.new_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
@@ -678,6 +682,7 @@ def renormalise(k, rec, cold, qf, ef, es):
     ef[E_LOSS] *= up * up
     ef[E_WALL_LOSS] *= up * up
     ef[E_COLLAPSE_T] *= down
+    ef[E_T_STOP] *= down
     qf[0] *= down  # QF_WIDTH
     qf[1] *= up  # QF_INV_WIDTH
     es[E_K] += k
