@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import warnings
 
 import numpy as np
 
@@ -26,10 +27,14 @@ LN2 = math.log(2.0)
 # the event rate in internal time, and with it the queue's bucket width, steady.
 RENORM_BELOW = 2.0**-8
 
+class RunStoppedEarly(UserWarning):
+    """A run ended (a collapse, a budget) before some records it was asked for."""
+
+
 STATUS_MESSAGES = {
     "tau_end": "reached tau_end",
     "t_end": "reached t_end",
-    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; use regularization='tc' or 'cutoff', or on_collapse='continue')",
+    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; to go on, regularise it (TC model or a velocity cutoff) or continue past it)",
     "no_more_collisions": "no collision will ever happen again (grains at rest or all receding)",
     "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
     "event_budget": "stopped after max_events events",
@@ -169,6 +174,8 @@ class Run:
             sumv2 = float(np.dot(self.v, self.v))
         self.ef[E.E_SUMV2] = sumv2
         self.ef[E.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
+        # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
+        self.ef[E.E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
         self.ef[E.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
         self.epoch_start = sumv2
@@ -238,10 +245,10 @@ class Run:
         E.schedule_all(t, self.rec, self.pf, self.pk)
         Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
 
-    def _advance(self, n_target, budget, t_stop):
+    def _advance(self, n_target, budget):
         return E.advance(
             self.rec, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es, self.pf, self.pk,
-            n_target, budget, t_stop,
+            n_target, budget,
         )
 
     def _close_epoch(self):
@@ -401,7 +408,6 @@ class Run:
         start = time.perf_counter()
         last_report = start
         chunk = 1 << 16
-        t_stop_phys = p.t_end if p.t_end is not None else np.inf
         max_events = p.max_events if p.max_events is not None else np.iinfo(np.int64).max
 
         if p.tau_end is not None and p.t_end is None and self.n == 1 and p.tau_end > 0:
@@ -422,13 +428,9 @@ class Run:
                 break
             target = min(points[next_point] if next_point < len(points) else n_end, n_end)
             budget = int(min(chunk, max_events - self.events))
-            t_stop = np.inf
-            if np.isfinite(t_stop_phys):
-                # relative to the clock's origin (the kernel moves it along if it moves the origin)
-                t_stop = (math.ldexp(t_stop_phys, -self.k) - self.ef[E.E_ORIGIN_HI]) - self.ef[E.E_ORIGIN_LO]
             before = int(self.es[E.E_NCOLL] + self.es[E.E_NWALL])
             c0 = time.perf_counter()
-            status = self._advance(target, budget, t_stop)
+            status = self._advance(target, budget)
             elapsed = time.perf_counter() - c0
             self.events += int(self.es[E.E_NCOLL] + self.es[E.E_NWALL]) - before
             if status == E.ST_BUDGET:
@@ -507,4 +509,22 @@ class Run:
             if slow["detected"]:
                 ds.attrs["slow_collapse_tau"] = slow["onset_tau"]
                 ds.attrs["slow_collapse_t"] = slow["onset_t"]
+        missing = self.missing_records(ds)
+        ds.attrs["missing_records"] = "; ".join(missing) if missing else "none"
+        if missing:
+            warnings.warn(RunStoppedEarly(f"the run stopped ({ds.attrs['status']}) at tau = {ds.attrs['final_tau']:.6g} before "
+                                          + "; ".join(missing)), stacklevel=4)
         return ds
+
+    def missing_records(self, ds=None):
+        """What was asked for but not recorded because the run stopped first: ['snapshots at tau 40', ...]."""
+        p = self.p
+        out = []
+        for what, grid in (("temperature records", p.record_tau), ("snapshots", p.snapshot_tau),
+                           ("histograms", p.histogram_tau), ("moments", p.moments_tau)):
+            # a record at tau is taken when N reaches ceil(tau n / 2) (see _schedule)
+            lost = [t for t in grid if int(math.ceil(t * self.n / 2.0 - 1e-9)) > self.ncoll]
+            if lost:
+                shown = ", ".join(f"{t:g}" for t in lost[:5]) + (f" and {len(lost) - 5} more" if len(lost) > 5 else "")
+                out.append(f"{what} at tau {shown}")
+        return out
