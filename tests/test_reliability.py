@@ -540,3 +540,20 @@ def test_an_interrupted_workflow_resumes_as_the_readme_says(built):
         (wd / "quick.yaml").write_text(original)
     readme = (ROOT / "README.md").read_text()
     assert "--unlock" in readme and "--rerun-incomplete" in readme and "What happens when" in readme
+
+
+def test_a_corrupt_string_heap_is_refused_before_hdf5_reads_it(run_file, tmp_path):
+    """Some flipped bytes (a string attribute's global heap) made the HDF5 library
+    loop for minutes inside open: the file's own byte checksum is checked first."""
+    path, _ = run_file
+    raw = bytearray(path.read_bytes())
+    # every byte of the file, HDF5 structure included, is covered: flip one in each tenth
+    for k in range(0, len(raw) - 100, max(1, len(raw) // 10)):
+        b = bytearray(raw)
+        b[k] ^= 0x10
+        bad = tmp_path / "bad.nc"
+        bad.write_bytes(bytes(b))
+        start = time.monotonic()
+        with pytest.raises(CorruptFileError, match=r"bad\.nc"):
+            gg.open_run(bad)
+        assert time.monotonic() - start < 5

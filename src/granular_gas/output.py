@@ -283,6 +283,33 @@ def write_netcdf(ds, path):
                 encoding[name].update(zlib=True, complevel=4)
     with atomic_path(path) as tmp:
         stored.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        _append_trailer(tmp)
+
+
+# A checksum of the file's own bytes, appended after the HDF5 data (HDF5 and
+# netCDF readers ignore bytes past the end of the file they describe): the
+# file is checked before HDF5 parses it, because some corrupt bytes (a global
+# heap of a string attribute, say) make the HDF5 library loop instead of fail.
+TRAILER_MAGIC = b"\ngranular-gas sha256 "
+TRAILER_SIZE = len(TRAILER_MAGIC) + 64
+
+
+def _append_trailer(path):
+    with open(path, "rb") as fh:
+        digest = hashlib.sha256(fh.read()).hexdigest()
+    with open(path, "ab") as fh:
+        fh.write(TRAILER_MAGIC + digest.encode())
+
+
+def _check_trailer(path):
+    """None if the file's bytes match their trailer, else why not."""
+    with open(path, "rb") as fh:
+        raw = fh.read()
+    if len(raw) < TRAILER_SIZE or raw[-TRAILER_SIZE:-64] != TRAILER_MAGIC:
+        return "it has no byte checksum (truncated, or not written by granular-gas)"
+    if hashlib.sha256(raw[:-TRAILER_SIZE]).hexdigest().encode() != raw[-64:]:
+        return "its bytes do not match the checksum written with them"
+    return None
 
 
 def open_run(path, verify=True):
@@ -297,6 +324,11 @@ def open_run(path, verify=True):
     path = os.fspath(path)
     if not os.path.exists(path):
         raise MissingFileError(f"run file {path!r} does not exist (deleted? write it again)", path)
+    if verify:
+        problem = _check_trailer(path)
+        if problem:
+            raise CorruptFileError(f"run file {path!r} is corrupt or truncated: {problem}; delete it and write it again "
+                                   "(or read a file of another program with open_run(path, verify=False))", path)
     try:
         with xr.open_dataset(path, engine="netcdf4") as opened:
             ds = opened.load()
