@@ -426,3 +426,13 @@ def test_resolution_scene_measures_each_regularisation():
     assert (t["min_gap_rel"] > 0).all() and (t["collisions_per_t"] > 0).all()
     text = resolution.render(resolution.summarise(tables))
     assert "t_c = 1e-08" in text and "δ = 0.0001" in text
+
+
+def test_a_series_takes_the_stalled_clock_from_the_runs_own_attributes():
+    tau = np.linspace(0, 20, 41)
+    r = run(0, n=1000, tau=tau, ln_T=-0.05 * tau, t=np.maximum(tau, 1e-300))
+    r.attrs.update(slow_collapse_detected=1, slow_collapse_tau=12.5, slow_collapse_t=7.0)
+    s = temperature_series([r])
+    assert float(s["slow_collapse_tau"].values[0]) == 12.5 and float(s["collapse_tau"].values[0]) == 12.5
+    r.attrs.update(slow_collapse_detected=0)
+    assert np.isnan(temperature_series([r])["collapse_tau"].values[0])

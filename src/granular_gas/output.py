@@ -203,26 +203,23 @@ def _status_message(status):
 CHECKSUM_ATTR = "content_sha256"
 
 
-class CorruptFileError(OSError):
+class _NamedFileError:
+    """An error about one file: its message names the file, and ``filename`` holds it."""
+
+    def __init__(self, message, path):
+        super().__init__(message)
+        self.filename = path
+
+    def __str__(self):
+        return self.args[0]
+
+
+class CorruptFileError(_NamedFileError, OSError):
     """A run file that cannot be read back as written (the message names it)."""
 
-    def __init__(self, message, path):
-        super().__init__(message)
-        self.filename = path
 
-    def __str__(self):
-        return self.args[0]
-
-
-class MissingFileError(FileNotFoundError):
+class MissingFileError(_NamedFileError, FileNotFoundError):
     """A run file that does not exist (the message names it)."""
-
-    def __init__(self, message, path):
-        super().__init__(message)
-        self.filename = path
-
-    def __str__(self):
-        return self.args[0]
 
 
 def _plain(value):

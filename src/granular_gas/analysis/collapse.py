@@ -186,3 +186,17 @@ def detect_in_run(run, **kw):
         get("tau"), get("ln_T"), t=get("t") if ln_t is None else None, ln_t=ln_t,
         n=int(attrs["n"]), length=float(attrs["length"]), v_max=float(attrs.get("v_max", 1.0)),
         init=str(attrs.get("init", "uniform")), zero_time=get("zero_time_collisions"), **kw)
+
+
+def slow_onset(run):
+    """(onset tau, onset t) of a run's stalled clock, or (None, None): from the
+    run's attributes where the driver judged it already, else from its record."""
+    attrs = run.attrs
+    if "slow_collapse_detected" in attrs:
+        if int(attrs["slow_collapse_detected"]):
+            return float(attrs["slow_collapse_tau"]), float(attrs["slow_collapse_t"])
+        return None, None
+    if "tau" not in getattr(run, "coords", {}):
+        return None, None
+    found = detect_in_run(run)
+    return found["onset_tau"], found["onset_t"]

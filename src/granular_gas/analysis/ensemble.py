@@ -8,7 +8,7 @@ import numpy as np
 import xarray as xr
 
 from ..output import open_run
-from .collapse import detect_in_run
+from .collapse import slow_onset
 
 
 def _sd(values, columns):
@@ -50,9 +50,9 @@ def temperature_series(paths):
     rel = np.exp(ln_t - ln_t[:, :1])  # T/T0 per seed
     ref = runs[0]
     engine = np.array([float(r.attrs.get("collapse_tau", np.nan)) for r in runs])
-    slow = [detect_in_run(r) if "tau" in r.coords else {"onset_tau": None, "onset_t": None} for r in runs]
-    slow_tau = np.array([np.nan if d["onset_tau"] is None else d["onset_tau"] for d in slow])
-    slow_t = np.array([np.nan if d["onset_t"] is None else d["onset_t"] for d in slow])
+    slow = [slow_onset(r) for r in runs]
+    slow_tau = np.array([np.nan if tau is None else tau for tau, _ in slow])
+    slow_t = np.array([np.nan if t is None else t for _, t in slow])
     # the onset of a collapse by either sign: the engine's (zero-time runs,
     # merged velocities) or a stalled physical clock (analysis.collapse)
     onset = np.fmin(engine, slow_tau)

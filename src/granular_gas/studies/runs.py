@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..analysis.collapse import detect_in_run
+from ..analysis.collapse import slow_onset
 
 
 def run_row(r):
@@ -16,10 +16,10 @@ def run_row(r):
     # physical time of the snapshot from the temperature record (exact at a record point)
     ln_t = float(np.interp(tau, r["tau"].values, r["ln_t"].values)) if "tau" in r.coords else float(a["final_ln_t"])
     # the collapse the regularisation passes: the engine's onset, or where the physical clock stalled
-    slow = detect_in_run(r) if "tau" in r.coords else {"onset_tau": None, "onset_t": None}
+    slow_tau, slow_t = slow_onset(r)
     onsets = [(float(a["collapse_tau"]), float(a["collapse_ln_t"]))] if a["collapse_detected"] else []
-    if slow["onset_tau"] is not None:
-        onsets.append((slow["onset_tau"], math.log(slow["onset_t"]) if slow["onset_t"] > 0 else -math.inf))
+    if slow_tau is not None:
+        onsets.append((slow_tau, math.log(slow_t) if slow_t > 0 else -math.inf))
     collapse_tau, collapse_ln_t = min(onsets) if onsets else (np.nan, np.nan)
     return {
         "seed": int(a["seed"]), "n": int(a["n"]), "length": float(a["length"]), "alpha": float(a["alpha"]),
