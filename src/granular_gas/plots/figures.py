@@ -136,7 +136,7 @@ def haff_fit(fits, ktab, outputs, style=None):
         dx = (i - (len(ns) - 1) / 2) * width / max(len(ns) - 1, 1)
         x = g["alpha"].values ** 2 + dx
         c = 1 - g["alpha"].values ** 2
-        ax.plot(x, g["two_gamma"], "o", ms=3.2, color=col, label=f"n = {n:,}: k = {kr['k']:.4f} ± {kr['k_se']:.4f}")
+        ax.plot(x, g["two_gamma"], "o", ms=3.2, color=col, label=f"n = {n:,}: the paper's k = {kr['k']:.4f} ± {kr['k_se']:.4f}")
         ax.plot(a2, kr["k"] * (1 - a2), color=col, lw=0.7)
         low.errorbar(x, g["two_gamma"] / c, yerr=g["two_gamma_se"] / c, fmt="o", ms=2.6, color=col, capsize=1.8, elinewidth=0.9, mew=0.9)
     ax.plot(a2, K_GAUSSIAN * (1 - a2), "k--", lw=1, label=f"Haff, k = {K_GAUSSIAN:g}: 2γ = 1 − α²")
@@ -155,7 +155,10 @@ def haff_fit(fits, ktab, outputs, style=None):
     low.set_ylabel("2γ / (1 − α²) ± se")
     low.set_xlabel(f"α²  (series offset sideways by n, within ±{width / 2:.2g})")
     d0, d1 = float(fits["depth_start"].iloc[0]), float(fits["depth_end"].iloc[0])
-    ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse")
+    # the lines and legend values are the paper's single k per n (slope through the origin, weights from each
+    # point's own seeds): a comparison only; its error is under-reported (calibration scene), k_alpha is in figure 5
+    ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse;\n"
+                 "lines: the paper's k (slope through the origin, its own weights: for comparison; see figure 5)", fontsize=8)
     _outside_legend(ax)
     save(fig, outputs)
 
