@@ -157,7 +157,9 @@ def test_a_second_signal_during_the_write_stops_at_once(tmp_path):
     start = time.monotonic()
     proc.send_signal(signal.SIGINT)
     proc.wait(timeout=60)
-    assert proc.returncode == -signal.SIGINT and time.monotonic() - start < 2
+    # -SIGINT: the second signal ended it at once; 130: the first one's clean exit won the race
+    # (it can finish between the poll above and the second signal): either way at once, old file kept
+    assert proc.returncode in (-signal.SIGINT, 130) and time.monotonic() - start < 2
     assert old.read_bytes() == before and [p.name for p in tmp_path.iterdir()] == ["run.nc"]
 
 
