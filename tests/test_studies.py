@@ -291,7 +291,7 @@ def test_run_paths_parse_back():
     path = run_path("results", "haff", 1000, 0.95, 3)
     assert path == "results/runs/haff/n~1000/alpha~0.95/seed~3.nc"
     assert parse_run_path(path) == ("haff", 1000, 0.95, 3)
-    assert parse_run_path(path.replace("runs", "benchmarks/simulate").replace(".nc", ".tsv")) == ("haff", 1000, 0.95, 3)
+    assert parse_run_path(path.replace("runs", "logs/simulate").replace(".nc", ".log")) == ("haff", 1000, 0.95, 3)
 
 
 def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):

@@ -4,6 +4,7 @@ One end-to-end run, then dry runs (``snakemake -n``) after each kind of change
 to check that exactly what depends on it would rerun.
 """
 
+import json
 import subprocess
 import sys
 
@@ -45,10 +46,15 @@ def test_quick_preset_runs_end_to_end(done):
     model = pd.read_csv(done / "out" / "tables" / "k_model.csv")
     assert sorted(model["n"]) == sorted(h["n"])  # one fit of k_alpha(alpha) per n
     assert (done / "out" / "tables" / "error_calibration.csv").stat().st_size > 100
-    # the simulate rule recorded its time and memory
-    bench = list((done / "out" / "benchmarks" / "simulate").rglob("*.tsv"))
-    assert len(bench) == sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))
-    assert "max_rss" in bench[0].read_text()
+    # every simulation job logged to its own file (jobs run in threads of one process: each
+    # log must hold its own run's lines and no other's), and timings.json counts every run
+    runs = sorted((done / "out" / "runs").rglob("*.nc"))
+    for run in runs:
+        log = done / "out" / "logs" / "simulate" / run.relative_to(done / "out" / "runs").with_suffix(".log")
+        text = log.read_text()
+        assert text.count("parameters: ") == 1 and text.count(" status ") == 1, (log, text)
+    timings = json.loads((done / "out" / "timings.json").read_text())
+    assert timings["simulate_jobs"] == len(runs) and timings["simulate_engine_seconds"] > 0
 
 
 def test_second_run_does_nothing(done):

@@ -3,3 +3,10 @@
 # (a figure that reads every run); leaving reasons out keeps the log readable
 # (the per-job logs under results/logs/ say what each job did).
 quiet: [reason]
+# Every rule is a `run:` block calling granular_gas.studies.entry.run_rule:
+# with threads, a job is a function call in Snakemake's own process instead of
+# a new interpreter (about a second of CPU per job for imports and kernel
+# loading; the quick preset's 142 jobs spent most of their time there).  The
+# kernels release the GIL, so simulations still run in parallel (entry.py
+# says what is serialised and why).
+force-use-threads: true

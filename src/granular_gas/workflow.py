@@ -184,7 +184,7 @@ def run_key(ensemble, n, alpha, seed):
 
 
 def parse_run_path(path):
-    """(ensemble, n, alpha, seed) from any path ending in a run key (a run, its log or benchmark)."""
+    """(ensemble, n, alpha, seed) from any path ending in a run key (a run or its log)."""
     parts = pathlib.PurePath(path).parts
     seed = parts[-1].split("~", 1)[1].split(".", 1)[0]
     return parts[-4], int(parts[-3].split("~", 1)[1]), float(parts[-2].split("~", 1)[1]), int(seed)
@@ -194,8 +194,10 @@ def run_path(outdir, ensemble, n, alpha, seed):
     return f"{outdir}/runs/{run_key(ensemble, n, alpha, seed)}.nc"
 
 
-def benchmark_path(outdir, ensemble, n, alpha, seed):
-    return f"{outdir}/benchmarks/simulate/{run_key(ensemble, n, alpha, seed)}.tsv"
+def run_log_path(outdir, ensemble=None, n=None, alpha=None, seed=None):
+    """The log of a run's job (the rule's pattern when no run is named)."""
+    key = RUN_KEY if ensemble is None else run_key(ensemble, n, alpha, seed)
+    return f"{outdir}/logs/simulate/{key}.log"
 
 
 def series_path(outdir, ensemble, n, alpha):

@@ -1,5 +1,9 @@
-# The software of every rule, for `snakemake --use-conda` (not needed when the
-# package is installed as the README shows; this pins the same dependencies).
+# The workflow's software as a conda environment, for machines where conda is
+# the way to install (`conda env create -f workflow/envs/granular-gas.yaml`,
+# then run snakemake from it).  Rules are `run:` blocks executed in Snakemake's
+# own process, so they take the environment Snakemake runs in (Snakemake's
+# per-rule `--use-conda` does not apply to `run:`); not needed when the package
+# is installed as the README shows.  Pins the same dependencies.
 channels:
   - conda-forge
   - nodefaults

@@ -6,6 +6,7 @@ import sys
 import granular_gas.studies as gs
 import granular_gas.workflow as gw
 from granular_gas.params import ParameterError, RunParameters
+from granular_gas.studies.entry import install_stop_on_interrupt, run_rule as run_step
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
@@ -39,8 +40,17 @@ def _check_names():
 _check_names()
 validate(config, "../schemas/config.schema.yaml")
 
+# Jobs run in threads of this process (see profiles/default/config.yaml and
+# granular_gas/studies/entry.py).  The profile sets that for the command a user
+# types; Snakemake does not pass it to the process that runs a cluster group
+# job, which would otherwise start a Snakemake per member: say it here too.
+try:
+    workflow.execution_settings.use_threads = True
+except AttributeError:  # another Snakemake's internals: jobs run in processes, correct but slower
+    pass
+install_stop_on_interrupt()
+
 OUT = config["outdir"]
-ENV = "../envs/granular-gas.yaml"  # for --use-conda; relative to the rule files
 ENGINE = gw.engine_digest()
 STYLE = config["figures"].get("style", {})
 
@@ -178,7 +188,7 @@ def _check_grids(name, ens):
 
 
 def _warn_deleted_runs():
-    """Run files built before (their benchmark is there) but deleted since.
+    """Run files built before (their log is there) but deleted since.
 
     Snakemake does not rebuild a deleted intermediate file while what was
     computed from it is up to date ("Nothing to be done"); name them and the
@@ -189,7 +199,7 @@ def _warn_deleted_runs():
         for name, ens in config["ensembles"].items()
         for n, a, s in gw.runs(ens)
         if not os.path.exists(gw.run_path(OUT, name, n, a, s))
-        and os.path.exists(f"{OUT}/benchmarks/simulate/{name}/n~{gw.fmt(n)}/alpha~{gw.fmt(a)}/seed~{s}.tsv")
+        and os.path.exists(gw.run_log_path(OUT, name, n, a, s))
     ]
     if missing:
         shown = " ".join(f"'{m}'" for m in missing[:20]) + (" ..." if len(missing) > 20 else "")
@@ -262,9 +272,8 @@ def series_groups(name):
     ]
 
 
-def benchmarks(names=None):
-    names = list(config["ensembles"]) if names is None else names
-    return [gw.benchmark_path(OUT, name, n, a, s) for name in names for n, a, s in gw.runs(ensemble(name))]
+def all_runs():
+    return [gw.run_path(OUT, name, n, a, s) for name in config["ensembles"] for n, a, s in gw.runs(ensemble(name))]
 
 
 def stiff_groups():

@@ -18,7 +18,5 @@ for _study in ACTIVE:
             style=STYLE,
             code=gs.digest(_study, "plot"),
         localrule: True
-        conda:
-            ENV
-        script:
-            "../scripts/step.py"
+        run:
+            run_step(input, output, params, log)

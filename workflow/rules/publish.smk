@@ -14,10 +14,8 @@ rule summarise:
         study="{study}",
         code=summarise_digest,
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule summary:
@@ -30,10 +28,8 @@ rule summary:
     params:
         step="merge",
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule readme_block:
@@ -47,16 +43,14 @@ rule readme_block:
         step="render",
         code=RENDER_DIGEST,
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule timings:
     # machine-dependent, so kept out of the published block
     input:
-        benchmarks(),
+        all_runs(),
     output:
         f"{OUT}/timings.json",
     log:
@@ -64,10 +58,8 @@ rule timings:
     params:
         step="timings",
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule publish:
@@ -84,7 +76,5 @@ rule publish:
         step="publish",
         readme="README.md",
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)

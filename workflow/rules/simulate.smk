@@ -12,10 +12,8 @@ rule warm_up:
     params:
         step="warm_up",
         engine=ENGINE,
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule simulate:
@@ -25,9 +23,7 @@ rule simulate:
     output:
         nc=f"{OUT}/runs/{gw.RUN_KEY}.nc",
     log:
-        f"{OUT}/logs/simulate/{gw.RUN_KEY}.log",
-    benchmark:
-        f"{OUT}/benchmarks/simulate/{gw.RUN_KEY}.tsv"
+        gw.run_log_path(OUT),
     params:
         step="simulate",
         run=run_params,
@@ -35,10 +31,8 @@ rule simulate:
     resources:
         mem_mb=run_mem_mb,
         runtime=run_runtime,
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule series:
@@ -52,10 +46,8 @@ rule series:
         step="series",
         code=gw.source_digest(("analysis/ensemble.py",)),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule stiff_group:
@@ -71,7 +63,5 @@ rule stiff_group:
         cases=stiff_cases_of,
         engine=ENGINE,
         code=gs.digest("stiff", "compute"),
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)

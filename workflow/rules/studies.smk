@@ -22,10 +22,8 @@ rule haff:
         ),
         code=gs.digest("haff", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule calibration:
@@ -47,10 +45,8 @@ rule calibration:
         ),
         engine=ENGINE,
         code=gs.digest("calibration", "compute"),
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule clusters:
@@ -70,10 +66,8 @@ rule clusters:
         ),
         code=gs.digest("clusters", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule velocity:
@@ -88,10 +82,8 @@ rule velocity:
         study="velocity",
         code=gs.digest("velocity", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule k_windows:
@@ -111,10 +103,8 @@ rule k_windows:
         ),
         code=gs.digest("k_windows", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule chaos:
@@ -131,10 +121,8 @@ rule chaos:
         load=dict(groups=series_groups(BEYOND["chaos"])[1]),
         code=gs.digest("chaos", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule late_sticky:
@@ -150,10 +138,8 @@ rule late_sticky:
         options=late_sticky_options(),
         engine=ENGINE,
         code=gs.digest("late", "compute"),
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule late:
@@ -176,10 +162,8 @@ rule late:
         ),
         code=gs.digest("late", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule shape:
@@ -195,10 +179,8 @@ rule shape:
         load=dict(groups=series_groups(BEYOND["shape"])[1]),
         code=gs.digest("shape", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule regularization:
@@ -214,10 +196,8 @@ rule regularization:
         options=dict(scenes=config["regularization_study"]["scenes"], references=regularization_references()),
         code=gs.digest("regularization", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule stiff:
@@ -232,10 +212,8 @@ rule stiff:
         study="stiff",
         code=gs.digest("stiff", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule resolution:
@@ -252,10 +230,8 @@ rule resolution:
         options=config["resolution"],
         engine=ENGINE,
         code=gs.digest("resolution", "compute"),
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule numerics:
@@ -272,10 +248,8 @@ rule numerics:
         options=dict(ledger=config["numerics"]["ledger"], elastic=config["numerics"]["elastic"]),
         engine=ENGINE,
         code=gs.digest("numerics", "compute"),
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)
 
 
 rule cost:
@@ -297,7 +271,5 @@ rule cost:
         ),
         code=gs.digest("cost", "compute"),
     localrule: True
-    conda:
-        ENV
-    script:
-        "../scripts/step.py"
+    run:
+        run_step(input, output, params, log)

@@ -8,7 +8,7 @@ properties:
   outdir:
     type: string
     description: >
-      Folder for every result (runs, series, tables, figures, benchmarks): a relative path inside the
+      Folder for every result (runs, series, tables, figures, logs): a relative path inside the
       working directory (no empty, '.' or '..' component, no trailing /) or an explicit absolute path.
     pattern: "^/?[A-Za-z0-9_+-][A-Za-z0-9_.+-]*(/[A-Za-z0-9_+-][A-Za-z0-9_.+-]*)*$"
     default: results

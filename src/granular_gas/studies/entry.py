@@ -3,6 +3,21 @@
 A rule names its step (``params.step``) and, for a study step, its study
 (``params.study``); everything else it passes is the step's own arguments.
 Outputs are written under a temporary name and renamed.
+
+Rules call this from a ``run:`` block, and the workflow's profile runs those
+in threads of Snakemake's own process (``use-threads``): a job then costs a
+function call instead of a new interpreter that imports numba, xarray and
+matplotlib and loads the kernels again (about a second of CPU per job, which
+was most of the quick preset's time).  Threads share one process, so:
+
+* the kernels release the GIL (``nogil``), so simulations run in parallel;
+* HDF5 (netCDF) and matplotlib are not thread-safe: every step that reads or
+  writes netCDF or draws runs under one lock (``SERIAL``); an engine step
+  holds it only around its file writes, never while its kernels run;
+* each job's log lines go to its own log file (a handler per thread);
+* CPU times are per thread (``time.thread_time``).
+
+On a cluster each job runs in a process of its own, as before.
 """
 
 from __future__ import annotations
@@ -10,7 +25,10 @@ from __future__ import annotations
 import json
 import logging
 import shutil
+import signal
+import threading
 import time
+from contextlib import contextmanager
 
 from . import STUDIES, module
 from .tables import read_csv, read_json, write_csv, write_json, write_text
@@ -18,9 +36,51 @@ from .tables import read_csv, read_json, write_csv, write_json, write_text
 log = logging.getLogger("granular_gas")
 
 
-def _logging(path):
-    """Send this package's log lines to the rule's log file."""
-    logging.basicConfig(filename=path, level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s", force=True)
+# held by every step that touches netCDF files or matplotlib (see the module docstring)
+SERIAL = threading.RLock()
+# steps that run kernels and touch neither netCDF nor matplotlib: no lock while they run
+ENGINE_STEPS = ("warm_up", "stiff_group", "late_sticky")
+ENGINE_STUDIES = ("calibration", "numerics", "resolution")
+# set by Ctrl-C: the simulations running in threads stop at their next chunk (~0.1 s)
+STOP = threading.Event()
+
+
+def install_stop_on_interrupt():
+    """Make Ctrl-C (SIGINT) also stop the jobs running in this process's threads.
+
+    Snakemake stops scheduling on KeyboardInterrupt but waits for running
+    threads; a thread cannot be interrupted, so it is asked to stop (STOP).
+    Only in the main thread, and only over Python's default handler.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        return
+
+    def interrupt(signum, frame):
+        STOP.set()
+        signal.default_int_handler(signum, frame)
+
+    signal.signal(signal.SIGINT, interrupt)
+
+
+@contextmanager
+def _job_log(path):
+    """This thread's log lines (of this package) to the rule's log file."""
+    handler = logging.FileHandler(path)
+    handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+    thread = threading.get_ident()
+    handler.addFilter(lambda record: record.thread == thread)
+    log.addHandler(handler)
+    log.setLevel(logging.INFO)
+    try:
+        yield
+    except BaseException:
+        log.exception("failed")
+        raise
+    finally:
+        log.removeHandler(handler)
+        handler.close()
 
 
 def _files(value):
@@ -59,12 +119,13 @@ def simulate(smk):
 
     params = dict(smk.params.run)
     log.info("parameters: %s", json.dumps(params, sort_keys=True))
-    ds = gg.simulate(**params)
+    ds = gg.simulate(**params)  # no lock: the kernels run in parallel
     a = ds.attrs
     log.info("status %s (%s); tau %.6g, collisions %d, %.3g collisions/s", a["status"], a["status_message"], a["final_tau"], a["collisions"], a["collisions_per_second"])
     if a["collapse_detected"]:
         log.info("collapse at tau %.6g (t %.6g): grains %d..%d", a["collapse_tau"], a["collapse_t"], a["collapse_first_grain"], a["collapse_last_grain"])
-    gg.write_netcdf(ds, smk.output.nc)
+    with SERIAL:
+        gg.write_netcdf(ds, smk.output.nc)
 
 
 def series(smk):
@@ -123,11 +184,13 @@ def render(smk):
 
 
 def timings(smk):
-    """CPU seconds of the simulations (machine-dependent: kept out of the published block)."""
-    import pandas as pd
+    """Engine seconds of the simulations, from each run's own clock (machine-dependent: not published)."""
+    from ..output import open_run
 
-    cpu = [float(pd.read_csv(p, sep="\t")["cpu_time"].iloc[0]) for p in _files(smk.input)]
-    write_json({"simulate_cpu_seconds": sum(cpu), "simulate_jobs": len(cpu)}, smk.output[0])
+    seconds = []
+    for path in _files(smk.input):
+        seconds.append(float(open_run(path).attrs["wall_time_s"]))
+    write_json({"simulate_engine_seconds": sum(seconds), "simulate_jobs": len(seconds)}, smk.output[0])
 
 
 def publish(smk):
@@ -158,7 +221,31 @@ def _summaries(inputs):
 STEPS = {f.__name__: f for f in (warm_up, simulate, series, stiff_group, late_sticky, compute, plot, summarise, merge, render, timings, publish)}
 
 
+def _serial(smk):
+    """Whether the step must hold SERIAL throughout (see the module docstring)."""
+    step = smk.params.step
+    if step == "simulate" or step in ENGINE_STEPS:
+        return False
+    return not (step == "compute" and smk.params.study in ENGINE_STUDIES)
+
+
 def run(smk):
     """Run the step a rule names (``params.step``), logging to the rule's log."""
-    _logging(smk.log[0])
-    STEPS[smk.params.step](smk)
+    with _job_log(smk.log[0]):
+        if _serial(smk):
+            with SERIAL:
+                STEPS[smk.params.step](smk)
+        else:
+            STEPS[smk.params.step](smk)
+
+
+class _Job:
+    """What a ``run:`` block has, under the names a ``script:`` gets (``snakemake.input`` ...)."""
+
+    def __init__(self, input, output, params, log):
+        self.input, self.output, self.params, self.log = input, output, params, log
+
+
+def run_rule(input, output, params, log):
+    """The call of every rule's ``run:`` block: ``run_rule(input, output, params, log)``."""
+    run(_Job(input, output, params, log))

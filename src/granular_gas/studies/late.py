@@ -47,10 +47,10 @@ def run_sticky(points, record_points):
         end = float(p["collision_times"])
         s_rec = np.concatenate([[0.0], np.geomspace(CURVE_FIRST, end, int(record_points))])
         for seed in p["seeds"]:
-            clock = time.process_time()
+            clock = time.thread_time()
             ds = simulate_sticky(n=int(p["n"]), length=float(p["length"]), seed=int(seed), t_end=end / p["omega0"],
                                  record_t=s_rec / p["omega0"])
-            cpu = time.process_time() - clock
+            cpu = time.thread_time() - clock
             log.info("sticky n %d seed %d: %d clusters at the end, %.2f CPU s", p["n"], seed, ds.attrs["final_clusters"], cpu)
             rows.append(pd.DataFrame({"n": int(p["n"]), "length": float(p["length"]), "seed": int(seed), "omega0": float(p["omega0"]),
                                       "t_omega0": s_rec, "T": ds["T"].values, "clusters": ds["clusters"].values,

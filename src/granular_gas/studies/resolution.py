@@ -28,9 +28,9 @@ def load(inputs):
 
 
 def measure(case, seed, tau_end, snapshots, **regularization):
-    t0 = time.process_time()
+    t0 = time.thread_time()
     ds = simulate(seed=seed, tau_end=tau_end, snapshot_tau=snapshots, **case, **regularization)
-    cpu = time.process_time() - t0
+    cpu = time.thread_time() - t0
     a = ds.attrs
     events = int(a["events"])
     gaps = ds["gap"].values if "gap" in ds else np.array([])
