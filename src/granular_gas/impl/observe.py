@@ -31,3 +31,28 @@ def pair_moments(c):
         s3 += cj * cj * cj
     pairs = 0.5 * n * (n - 1)
     return g1 / pairs, g3 / pairs
+
+
+@jit
+def sum_squares(v):
+    """``sum(v**2)`` in index order with Neumaier's compensation.
+
+    Deterministic on every machine and in every threading context, unlike
+    ``np.dot`` (BLAS splits a long dot product over its own threads, so the
+    last bits of the sum depend on how many it had free: a run inside a
+    multi-threaded Snakemake process gave other bits than the same run
+    alone).  The compensation keeps it within a few ulp of the exact sum.
+    """
+    s = 0.0
+    c = 0.0
+    for i in range(v.shape[0]):
+        x = v[i] * v[i]
+        t = s + x
+        if abs(s) >= abs(x):
+            c += (s - t) + x
+        else:
+            c += (x - t) + s
+        s = t
+    if s - s != 0.0:  # inf or nan: the compensation is nan, the sum says what happened
+        return s
+    return s + c
