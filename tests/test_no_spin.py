@@ -11,6 +11,7 @@ import pytest
 
 import granular_gas as gg
 import granular_gas.driver as driver
+from granular_gas.impl import layout as L
 
 
 def test_infinite_velocities_from_v_max_end_the_run():
@@ -32,7 +33,7 @@ def test_a_state_turning_non_finite_mid_run_stops_with_a_status(bad):
     # kernel itself must notice (inf: the next collision gives nan; nan: its
     # slots can never come due) and stop, well within the event budget
     run = driver.Run(gg.RunParameters(n=200, length=200.0, alpha=0.9, tau_end=1e6, max_events=10**7, seed=1))
-    run.rec[57, 1] = bad  # column V
+    run.rec[57, L.V] = bad
     run._reschedule()
     t = time.perf_counter()
     ds = run.execute()

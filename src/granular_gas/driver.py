@@ -16,6 +16,7 @@ import warnings
 import numpy as np
 
 from .impl import engine as E
+from .impl import layout as L
 from .impl import queue as Q
 from .impl.observe import pair_moments
 from .params import ParameterError, RunParameters
@@ -139,44 +140,44 @@ class Run:
         # the state is the gaps (see impl/engine.py); on a ring positions
         # are anchored at the centre of mass, fixed in its frame
         if self.ring:
-            self.rec[1:n, E.H] = np.diff(x)
-            self.rec[0, E.H] = x[0] + params.length - x[-1]
+            self.rec[1:n, L.H] = np.diff(x)
+            self.rec[0, L.H] = x[0] + params.length - x[-1]
             self.x_cm = float(np.mean(x))
         elif n:
-            self.rec[0, E.H] = x[0]
-            self.rec[1:n, E.H] = np.diff(x)
-            self.rec[n, E.H] = params.length - x[-1]
-            self.rec[n, E.TL] = -np.inf  # the wall record (see impl/engine.py)
-        self.rec[:n, E.V] = np.ldexp(v, k0)
-        self.rec[:, E.T] = np.inf
+            self.rec[0, L.H] = x[0]
+            self.rec[1:n, L.H] = np.diff(x)
+            self.rec[n, L.H] = params.length - x[-1]
+            self.rec[n, L.TL] = -np.inf  # the wall record (see impl/engine.py)
+        self.rec[:n, L.V] = np.ldexp(v, k0)
+        self.rec[:, L.T] = np.inf
         self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
-        self.cold = np.zeros((n, E.C_NCOL))
-        self.cold[:, E.C_TCOLL] = -np.inf
-        self.cold[:, E.C_ZLAST] = -np.inf
-        self.cold[:, E.C_ZFIRST] = -1.0
-        self.rows, self.spill, self.qs, self.qf = Q.allocate(n_slots)
-        self.ef = np.zeros(E.E_NFLOAT)
-        self.es = np.zeros(E.E_NINT, dtype=np.int64)
-        self.es[E.E_K] = k0
+        self.cold = np.zeros((n, L.C_NCOL))
+        self.cold[:, L.C_TCOLL] = -np.inf
+        self.cold[:, L.C_ZLAST] = -np.inf
+        self.cold[:, L.C_ZFIRST] = -1.0
+        self.rows, self.spill, self.qs, self.qf = L.allocate_queue(n_slots)
+        self.ef = np.zeros(L.E_NFLOAT)
+        self.es = np.zeros(L.E_NINT, dtype=np.int64)
+        self.es[L.E_K] = k0
         self.k0 = k0
-        self.pf = np.zeros(E.P_NFLOAT)
-        self.pf[E.P_ALPHA] = params.alpha
-        self.pf[E.P_WALL_ALPHA] = params.wall_alpha
-        self.pf[E.P_LENGTH] = params.length
-        self.pf[E.P_RENORM_BELOW] = RENORM_BELOW
-        self.pk = np.zeros(E.P_NINT, dtype=np.int64)
-        self.pk[E.P_BOUNDARY] = E.RING if self.ring else E.WALLS
-        self.pk[E.P_REG] = {"none": E.REG_NONE, "tc": E.REG_TC, "cutoff": E.REG_CUTOFF}[params.regularization]
-        self.pk[E.P_COLLAPSE_RUN] = params.collapse_run
-        self.pk[E.P_CHECK_PERIOD] = max(4096, 2 * n_slots)
+        self.pf = np.zeros(L.P_NFLOAT)
+        self.pf[L.P_ALPHA] = params.alpha
+        self.pf[L.P_WALL_ALPHA] = params.wall_alpha
+        self.pf[L.P_LENGTH] = params.length
+        self.pf[L.P_RENORM_BELOW] = RENORM_BELOW
+        self.pk = np.zeros(L.P_NINT, dtype=np.int64)
+        self.pk[L.P_BOUNDARY] = L.RING if self.ring else L.WALLS
+        self.pk[L.P_REG] = {"none": L.REG_NONE, "tc": L.REG_TC, "cutoff": L.REG_CUTOFF}[params.regularization]
+        self.pk[L.P_COLLAPSE_RUN] = params.collapse_run
+        self.pk[L.P_CHECK_PERIOD] = max(4096, 2 * n_slots)
 
         with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
             sumv2 = float(np.dot(self.v, self.v))
-        self.ef[E.E_SUMV2] = sumv2
-        self.ef[E.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
+        self.ef[L.E_SUMV2] = sumv2
+        self.ef[L.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
         # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
-        self.ef[E.E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
-        self.ef[E.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
+        self.ef[L.E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
+        self.ef[L.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
         self.epoch_start = sumv2
         self.lost_fraction = 0.0  # energy lost so far, in units of the initial energy
@@ -199,30 +200,30 @@ class Run:
     # -- helpers ---------------------------------------------------------
     @property
     def k(self):
-        return int(self.es[E.E_K])
+        return int(self.es[L.E_K])
 
     @property
     def v(self):
         """Internal velocities (a view)."""
-        return self.rec[: self.n, E.V]
+        return self.rec[: self.n, L.V]
 
     @property
     def ncoll(self):
-        return int(self.es[E.E_NCOLL])
+        return int(self.es[L.E_NCOLL])
 
     def tau(self):
         return 2.0 * self.ncoll / self.n
 
     def ln_temperature(self, sumv2=None):
-        s = self.ef[E.E_SUMV2] if sumv2 is None else sumv2
+        s = self.ef[L.E_SUMV2] if sumv2 is None else sumv2
         if s <= 0:
             return -np.inf
         return math.log(s / self.n) - 2.0 * self.k * LN2
 
     def _absolute(self, t_int=None):
         """Internal time since the start: origin plus the relative clock ``t_int``."""
-        t = self.ef[E.E_T_NOW] if t_int is None else t_int
-        return self.ef[E.E_ORIGIN_HI] + (self.ef[E.E_ORIGIN_LO] + t)
+        t = self.ef[L.E_T_NOW] if t_int is None else t_int
+        return self.ef[L.E_ORIGIN_HI] + (self.ef[L.E_ORIGIN_LO] + t)
 
     def physical_time(self, t_int=None):
         """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
@@ -241,7 +242,7 @@ class Run:
         return math.log(t) + self.k * LN2 if t > 0 else -math.inf
 
     def _reschedule(self):
-        t = self.ef[E.E_T_NOW]
+        t = self.ef[L.E_T_NOW]
         E.schedule_all(t, self.rec, self.pf, self.pk)
         Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
 
@@ -254,10 +255,10 @@ class Run:
     def _close_epoch(self):
         """Check the energy ledger of the epoch since the last renormalisation."""
         if not self.finite_start or self.status == "non_finite":
-            return self.ef[E.E_SUMV2]
+            return self.ef[L.E_SUMV2]
         exact = float(np.dot(self.v, self.v))
-        inc = self.ef[E.E_SUMV2]
-        loss = self.ef[E.E_LOSS]
+        inc = self.ef[L.E_SUMV2]
+        loss = self.ef[L.E_LOSS]
         if self.epoch_start > 0:
             err = abs(self.epoch_start - exact - loss) / self.epoch_start
             self.ledger_epoch_max = max(self.ledger_epoch_max, err)
@@ -265,8 +266,8 @@ class Run:
             self.energy_drift_max = max(self.energy_drift_max, abs(inc - exact) / exact)
         scale = -2 * (self.k - self.k0)
         self.lost_fraction += math.ldexp(loss / self.sumv2_0, scale) if self.sumv2_0 > 0 else 0.0
-        self.ef[E.E_SUMV2] = exact
-        self.ef[E.E_LOSS] = 0.0
+        self.ef[L.E_SUMV2] = exact
+        self.ef[L.E_LOSS] = 0.0
         return exact
 
     def _momentum_drift(self):
@@ -283,14 +284,14 @@ class Run:
             # momentum is conserved, so its round-off drift would be scaled up
             # by every renormalisation while the thermal speeds are not: remove it
             self._momentum_drift()
-            E.shift_velocities(float(np.mean(self.v)), self.ef[E.E_T_NOW], self.rec, self.pk)
+            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.pk)
             exact = float(np.dot(self.v, self.v))
-            self.ef[E.E_SUMV2] = exact
+            self.ef[L.E_SUMV2] = exact
         k = int(round(-0.5 * math.log2(exact / self.n)))
         E.renormalise(k, self.rec, self.cold, self.qf, self.ef, self.es)
         if self.ring:
             self._reschedule()
-        self.epoch_start = self.ef[E.E_SUMV2]
+        self.epoch_start = self.ef[L.E_SUMV2]
         self.renormalisations += 1
 
     # -- observations ----------------------------------------------------
@@ -302,14 +303,14 @@ class Run:
             r["ln_T"].append(self.ln_temperature())
             r["t"].append(self.physical_time())
             r["ln_t"].append(self.ln_time())
-            r["wall_hits"].append(int(self.es[E.E_NWALL]))
-            r["zero_time"].append(int(self.es[E.E_NZERO]))
-            r["tc_elastic"].append(int(self.es[E.E_NTC]))
-            r["cutoff_elastic"].append(int(self.es[E.E_NCUT]))
-            count = int(self.es[E.E_R_COUNT])
-            r["R"].append(self.ef[E.E_R_ACC] / (4.0 * count) if count else 0.0)
-            self.ef[E.E_R_ACC] = 0.0
-            self.es[E.E_R_COUNT] = 0
+            r["wall_hits"].append(int(self.es[L.E_NWALL]))
+            r["zero_time"].append(int(self.es[L.E_NZERO]))
+            r["tc_elastic"].append(int(self.es[L.E_NTC]))
+            r["cutoff_elastic"].append(int(self.es[L.E_NCUT]))
+            count = int(self.es[L.E_R_COUNT])
+            r["R"].append(self.ef[L.E_R_ACC] / (4.0 * count) if count else 0.0)
+            self.ef[L.E_R_ACC] = 0.0
+            self.es[L.E_R_COUNT] = 0
         if "snapshot" in wanted:
             self.snapshots.append((tau, *self._snapshot()))
         if "histogram" in wanted or "moments" in wanted:
@@ -342,7 +343,7 @@ class Run:
         the order the dynamics guarantees.
         """
         out = np.empty(self.n_slots)
-        E.gaps_at(self.ef[E.E_T_NOW], self.rec, self.pk, out)
+        E.gaps_at(self.ef[L.E_T_NOW], self.rec, self.pk, out)
         return np.maximum(out, 0.0)
 
     def _unwrapped_positions(self, gaps=None):
@@ -428,31 +429,31 @@ class Run:
                 break
             target = min(points[next_point] if next_point < len(points) else n_end, n_end)
             budget = int(min(chunk, max_events - self.events))
-            before = int(self.es[E.E_NCOLL] + self.es[E.E_NWALL])
+            before = int(self.es[L.E_NCOLL] + self.es[L.E_NWALL])
             c0 = time.perf_counter()
             status = self._advance(target, budget)
             elapsed = time.perf_counter() - c0
-            self.events += int(self.es[E.E_NCOLL] + self.es[E.E_NWALL]) - before
-            if status == E.ST_BUDGET:
+            self.events += int(self.es[L.E_NCOLL] + self.es[L.E_NWALL]) - before
+            if status == L.ST_BUDGET:
                 if elapsed < 0.5 * CHUNK_SECONDS:
                     chunk = min(chunk * 2, 1 << 26)
                 elif elapsed > 2.0 * CHUNK_SECONDS:
                     chunk = max(chunk // 2, 1 << 10)
-            if status == E.ST_RENORM:
+            if status == L.ST_RENORM:
                 self._renormalise()
-            elif status == E.ST_TIME:
+            elif status == L.ST_TIME:
                 # the kernel set the clock to t_stop: report t_end itself, not its round trip
                 self.t_final = p.t_end
                 self.status = "t_end"
-            elif status == E.ST_COLLAPSE:
+            elif status == L.ST_COLLAPSE:
                 self._record_collapse()
                 if p.on_collapse == "stop":
                     self.status = "collapsed"
-            elif status == E.ST_NO_EVENTS:
+            elif status == L.ST_NO_EVENTS:
                 self.status = "no_more_collisions"
-            elif status == E.ST_NONFINITE:
+            elif status == L.ST_NONFINITE:
                 self.status = "non_finite"
-            elif status == E.ST_STUCK:
+            elif status == L.ST_STUCK:
                 self.status = "queue_stuck"
             now = time.perf_counter()
             if p.wall_time is not None and now - start >= p.wall_time and self.status is None:
@@ -471,23 +472,23 @@ class Run:
         """The collapse's grains and its onset: the first zero-time collision
         among them (the merge or the long zero-time run that revealed it
         comes later, as the relative velocities decay to round-off)."""
-        grain = int(self.es[E.E_COLLAPSE_GRAIN])
+        grain = int(self.es[L.E_COLLAPSE_GRAIN])
         lo, hi, where = self._collapse_cluster(grain)
-        first = self.cold[lo : hi + 1, E.C_ZFIRST]
+        first = self.cold[lo : hi + 1, L.C_ZFIRST]
         seen = first >= 0
         if seen.any():
             k = int(np.argmin(np.where(seen, first, np.inf)))
             onset_n = int(first[k])
-            onset_t = self.cold[lo + k, E.C_ZFIRST_T]
+            onset_t = self.cold[lo + k, L.C_ZFIRST_T]
         else:
-            onset_n = int(self.es[E.E_COLLAPSE_N])
-            onset_t = self.ef[E.E_COLLAPSE_T]
+            onset_n = int(self.es[L.E_COLLAPSE_N])
+            onset_t = self.ef[L.E_COLLAPSE_T]
         self.collapse = {
             "tau": 2.0 * onset_n / self.n,
             "t": self.physical_time(onset_t),
             "ln_t": self.ln_time(onset_t),
             "detected_tau": 2.0 * self.ncoll / self.n,
-            "detected_t": self.physical_time(self.ef[E.E_COLLAPSE_T]),
+            "detected_t": self.physical_time(self.ef[L.E_COLLAPSE_T]),
             "first_grain": lo,
             "last_grain": hi,
             "grains": hi - lo + 1,

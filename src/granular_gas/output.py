@@ -21,8 +21,7 @@ import xarray as xr
 
 from . import __version__, code_digest
 from .atomic import atomic_path
-from .impl import engine as E
-from .impl import queue as Q
+from .impl import layout as L
 
 UNIT_NOTE = "reduced units: grain mass 1, lengths in units of the line length's unit, velocities in units of v_max's unit"
 
@@ -111,9 +110,9 @@ def _global_attributes(run):
     p = run.p
     n = run.n
     ncoll = run.ncoll
-    nwall = int(run.es[E.E_NWALL])
-    ntc = int(run.es[E.E_NTC])
-    ncut = int(run.es[E.E_NCUT])
+    nwall = int(run.es[L.E_NWALL])
+    ntc = int(run.es[L.E_NTC])
+    ncut = int(run.es[L.E_NCUT])
     exact = float(np.dot(run.v, run.v))
     final_fraction = math.ldexp(exact / run.sumv2_0, -2 * (run.k - run.k0)) if run.sumv2_0 > 0 else 0.0
     ledger = abs(1.0 - final_fraction - run.lost_fraction) if run.sumv2_0 > 0 else 0.0
@@ -139,12 +138,12 @@ def _global_attributes(run):
         "final_ln_t": run.ln_time(),
         "wall_time_s": run.run_seconds,
         "collisions_per_second": (ncoll + nwall) / run.run_seconds if run.run_seconds > 0 else 0.0,
-        "zero_time_collisions": int(run.es[E.E_NZERO]),
+        "zero_time_collisions": int(run.es[L.E_NZERO]),
         "tc_elastic_collisions": ntc,
         "cutoff_elastic_collisions": ncut,
         "regularized_fraction": (ntc + ncut) / (ncoll + nwall) if ncoll + nwall else 0.0,
         "renormalisations": run.renormalisations,
-        "queue_rebuilds": int(run.qs[Q.Q_REBUILDS]),
+        "queue_rebuilds": int(run.qs[L.Q_REBUILDS]),
         "energy_ledger_error": ledger,
         "energy_ledger_epoch_error_max": run.ledger_epoch_max,
         "energy_sum_drift_max": run.energy_drift_max,
@@ -165,8 +164,8 @@ def _global_attributes(run):
             "collapse_last_grain": c["last_grain"],
             "collapse_grains": c["grains"],
             "collapse_position": c["position"],
-            "zero_time_after_collapse": int(run.es[E.E_NZERO_AFTER]),
-            "zero_time_fraction_after_collapse": int(run.es[E.E_NZERO_AFTER]) / max(1, ncoll + nwall - int(run.es[E.E_COLLAPSE_N])),
+            "zero_time_after_collapse": int(run.es[L.E_NZERO_AFTER]),
+            "zero_time_fraction_after_collapse": int(run.es[L.E_NZERO_AFTER]) / max(1, ncoll + nwall - int(run.es[L.E_COLLAPSE_N])),
         })
     for key, value in p.as_dict().items():
         attrs[key] = _attr(value)

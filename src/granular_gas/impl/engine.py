@@ -47,85 +47,19 @@ collision and cannot re-collide by round-off.
 
 import numpy as np
 
-from .jit import jit, jit_inline
 from . import queue as Q
+from .jit import jit, jit_inline
+from .layout import (
+    C_TCOLL, C_ZFIRST, C_ZFIRST_T, C_ZLAST, C_ZRUN, C_ZSTART,
+    E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLL, E_NCUT, E_NMERGE,
+    E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
+    E_T_NOW, E_T_STOP, E_TC, E_WALL_LOSS,
+    H, P_ALPHA, P_BOUNDARY, P_CHECK_PERIOD, P_COLLAPSE_RUN, P_REG, P_RENORM_BELOW, P_WALL_ALPHA,
+    REG_CUTOFF, REG_TC, RING,
+    ST_BUDGET, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
+    T, TL, V, _ST_QUEUE, _ST_REFILL,
+)
 from .prefetch import prefetch_row
-
-# columns of the slot/grain record ``rec``
-H = 0  # gap of the slot at the later of its grains' last events
-V = 1  # velocity of the grain (internal units)
-TL = 2  # internal time of the grain's last event
-T = 3  # next event time of this slot (inf: none)
-# columns of the per-grain ``cold`` record
-C_TCOLL = 0  # internal time of the last collision (TC model)
-C_ZRUN = 1  # length of the current run of zero-time events
-C_ZSTART = 2  # N when that run began
-C_ZLAST = 3  # internal time of the grain's last zero-time event
-C_ZFIRST = 4  # N at the grain's first zero-time event (-1: none yet)
-C_ZFIRST_T = 5  # internal time of that event
-C_NCOL = 6
-
-# boundary
-WALLS = 0
-RING = 1
-# regularisation
-REG_NONE = 0
-REG_TC = 1  # Luding & McNamara (1998): elastic if either grain collided < t_c ago
-REG_CUTOFF = 2  # Ben-Naim et al. (1999): elastic if |relative velocity| < delta
-
-# float parameters ``pf`` (fixed for a run)
-P_ALPHA = 0
-P_WALL_ALPHA = 1
-P_LENGTH = 2
-P_RENORM_BELOW = 3  # renormalise when the internal temperature falls below this
-P_NFLOAT = 4
-# integer parameters ``pk``
-P_BOUNDARY = 0
-P_REG = 1
-P_COLLAPSE_RUN = 2  # consecutive zero-time events of a grain that also mean collapse
-P_CHECK_PERIOD = 3  # queue occupancy check period (events + buckets)
-P_NINT = 4
-
-# float state ``ef``
-E_T_NOW = 0  # internal clock, relative to the origin
-E_SUMV2 = 1  # sum of v_int**2, kept incrementally
-E_LOSS = 2  # sum of v_int**2 lost in collisions since the last renormalisation
-E_WALL_LOSS = 3  # part of E_LOSS lost at the walls
-E_TC = 4  # t_c in internal time units
-E_DELTA = 5  # delta in internal velocity units
-E_R_ACC = 6  # sum over collisions of g**2 / T_int (collision-averaged <g^2>/T)
-E_COLLAPSE_T = 7  # internal time of the collapse onset (relative to the origin)
-E_ORIGIN_HI = 8  # the clock's origin in internal units: the rounded sum ...
-E_ORIGIN_LO = 9  # ... and its rounding error (a two-double sum)
-E_T_STOP = 10  # stop time (internal, relative to the origin; inf: none), kept here so that chunking cannot change it
-E_NFLOAT = 11
-# integer state ``es``
-E_NCOLL = 0  # grain-grain collisions N (tau = 2N/n)
-E_NWALL = 1  # wall collisions
-E_NZERO = 2  # collisions that took zero (floating-point) time
-E_NTC = 3  # collisions made elastic by the TC model
-E_NCUT = 4  # collisions made elastic by the velocity cutoff
-E_K = 5  # renormalisation exponent: v_int = v * 2**K
-E_COLLAPSED = 6  # 1 once a collapse has been detected
-E_COLLAPSE_N = 7  # N at the collapse onset
-E_COLLAPSE_GRAIN = 8  # the grain whose zero-time run revealed the collapse
-E_R_COUNT = 9  # collisions counted into E_R_ACC
-E_NZERO_AFTER = 10  # zero-time collisions after the collapse onset
-E_SHIFTS = 11  # moves of the clock's origin
-E_NMERGE = 12  # inelastic collisions after which the pair's velocities are equal
-E_NINT = 13
-
-# status codes returned by advance()
-ST_TARGET = 0  # N reached n_target
-ST_BUDGET = 1  # this call's event budget is spent
-ST_TIME = 2  # the next event lies beyond t_stop (the clock is set to t_stop)
-ST_COLLAPSE = 3  # a collapse was just detected (the state is consistent)
-ST_NO_EVENTS = 4  # no event will ever happen again
-ST_RENORM = 5  # the temperature fell below P_RENORM_BELOW: call renormalise()
-ST_NONFINITE = 6  # a velocity, gap or event time is not finite: the run cannot go on
-ST_STUCK = 7  # the queue found no event repeatedly although some are pending (a bug)
-_ST_QUEUE = 8  # internal: the queue needs a compiled call (see queue.service)
-_ST_REFILL = 9  # internal: the queue's spill list is full (see queue.refill)
 
 # The origin moves to "now" at the first year start after the clock has run
 # this many years (of the current width) since the last move.  Then the

@@ -29,36 +29,17 @@ Ties (equal times) pop in increasing slot order, so runs are deterministic.
 
 The hot path (pop, push) is spelled out inside ``engine._events`` (numba
 reference-counts arrays passed to inlined helpers); this module holds the
-layout and the rare work: (re)building, re-tuning and starting a new year.
+rare work: (re)building, re-tuning and starting a new year.  The arrays'
+indices and their allocation are in :mod:`.layout`.
 """
 
 import numpy as np
 
 from .jit import jit, jit_inline
-
-ROW = 16  # int32 per row: a count and 15 entries, one cache line
-T = 3  # column of the event time in the slot record (see engine.py)
-
-# int64 state array ``qs``
-Q_CUR = 0  # absolute index of the current bucket
-Q_YEAR_END = 1  # first absolute bucket index beyond the current year
-Q_NSPILL = 2  # entries in the spill list
-Q_NENTRIES = 3  # entries (live or stale) in the rows and the spill
-Q_NFINITE = 4  # slots with a pending event
-Q_EV_SINCE = 5  # pops since the last occupancy check
-Q_BK_SINCE = 6  # buckets stepped over since the last occupancy check
-Q_REBUILDS = 7  # width re-tunes and rebuilds
-Q_YEARS = 8  # years ended
-Q_NNAN = 9  # slots whose time was nan at the last sweep (a non-finite state)
-Q_NINT = 10
-# float64 state array ``qf``
-QF_WIDTH = 0
-QF_INV_WIDTH = 1
-QF_NFLOAT = 2
-# results of service()
-SV_NONE = 0  # no event is pending at all
-SV_OK = 1  # the event loop can go on
-SV_YEAR = 2  # the year is over: the caller starts the next (new_year or restart_year)
+from .layout import (
+    QF_INV_WIDTH, QF_WIDTH, Q_BK_SINCE, Q_CUR, Q_EV_SINCE, Q_NENTRIES, Q_NFINITE, Q_NNAN, Q_NSPILL,
+    Q_REBUILDS, Q_YEAR_END, Q_YEARS, ROW, SV_NONE, SV_OK, SV_YEAR, T,
+)
 
 # Re-tune the width when a bucket holds on average more than OCC_HIGH or
 # fewer than OCC_LOW events; aim for OCC_TARGET.  The check period is a
@@ -66,28 +47,12 @@ SV_YEAR = 2  # the year is over: the caller starts the next (new_year or restart
 OCC_TARGET = 3.0
 OCC_HIGH = 3.0 * OCC_TARGET
 OCC_LOW = 0.3 * OCC_TARGET
-# One row per this many slots: with about three events per bucket, a year
-# (all rows once) still spans a few events per slot, and the rows stay small
-# enough to share the cache with the slot records (measured in bench/).
-SLOTS_PER_BUCKET_ROW = 4
 # Prefetch the next bucket's records only where they would miss the cache.
 PREFETCH_ABOVE_SLOTS = 1 << 16
 MAX_RETUNE = 64.0
 # The width never falls below t_now * MIN_WIDTH_REL, so that bucket indices
 # stay far inside the int64 range.
 MIN_WIDTH_REL = 2.0**-50
-
-
-def allocate(n_slots):
-    """Rows, spill list and state of an empty queue for ``n_slots`` slots."""
-    m = 16
-    while m * SLOTS_PER_BUCKET_ROW < n_slots:
-        m *= 2
-    rows = np.zeros((m, ROW), dtype=np.int32)
-    spill = np.zeros(n_slots + 64, dtype=np.int32)
-    qs = np.zeros(Q_NINT, dtype=np.int64)
-    qf = np.zeros(QF_NFLOAT)
-    return rows, spill, qs, qf
 
 
 @jit_inline
