@@ -129,55 +129,15 @@ class Run:
         self.n = params.n
         self.ring = params.boundary == "periodic"
         x, v, self.com_removed = initial_state(params)
-        n = self.n
-
-        # internal velocity scale: a power of two that brings max|v| into [0.5, 1)
-        vmax = float(np.max(np.abs(v))) if n else 0.0
-        k0 = -math.frexp(vmax)[1] if vmax > 0 else 0
-        n_slots = n if self.ring else n + 1
-        self.n_slots = n_slots
-        self.rec = np.zeros((n_slots, 4))
-        # the state is the gaps (see impl/engine.py); on a ring positions
-        # are anchored at the centre of mass, fixed in its frame
+        (self.rec, self.cold, self.rows, self.spill, self.qs, self.qf,
+         self.ef, self.es, self.pf, self.pk) = L.allocate(params, x, v, RENORM_BELOW)
+        self.n_slots = self.rec.shape[0]
+        self.k0 = int(self.es[L.E_K])
+        sumv2 = float(self.ef[L.E_SUMV2])
+        # on a ring positions are anchored at the centre of mass, fixed in its frame
         if self.ring:
-            self.rec[1:n, L.H] = np.diff(x)
-            self.rec[0, L.H] = x[0] + params.length - x[-1]
             self.x_cm = float(np.mean(x))
-        elif n:
-            self.rec[0, L.H] = x[0]
-            self.rec[1:n, L.H] = np.diff(x)
-            self.rec[n, L.H] = params.length - x[-1]
-            self.rec[n, L.TL] = -np.inf  # the wall record (see impl/engine.py)
-        self.rec[:n, L.V] = np.ldexp(v, k0)
-        self.rec[:, L.T] = np.inf
         self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
-        self.cold = np.zeros((n, L.C_NCOL))
-        self.cold[:, L.C_TCOLL] = -np.inf
-        self.cold[:, L.C_ZLAST] = -np.inf
-        self.cold[:, L.C_ZFIRST] = -1.0
-        self.rows, self.spill, self.qs, self.qf = L.allocate_queue(n_slots)
-        self.ef = np.zeros(L.E_NFLOAT)
-        self.es = np.zeros(L.E_NINT, dtype=np.int64)
-        self.es[L.E_K] = k0
-        self.k0 = k0
-        self.pf = np.zeros(L.P_NFLOAT)
-        self.pf[L.P_ALPHA] = params.alpha
-        self.pf[L.P_WALL_ALPHA] = params.wall_alpha
-        self.pf[L.P_LENGTH] = params.length
-        self.pf[L.P_RENORM_BELOW] = RENORM_BELOW
-        self.pk = np.zeros(L.P_NINT, dtype=np.int64)
-        self.pk[L.P_BOUNDARY] = L.RING if self.ring else L.WALLS
-        self.pk[L.P_REG] = {"none": L.REG_NONE, "tc": L.REG_TC, "cutoff": L.REG_CUTOFF}[params.regularization]
-        self.pk[L.P_COLLAPSE_RUN] = params.collapse_run
-        self.pk[L.P_CHECK_PERIOD] = max(4096, 2 * n_slots)
-
-        with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
-            sumv2 = float(np.dot(self.v, self.v))
-        self.ef[L.E_SUMV2] = sumv2
-        self.ef[L.E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
-        # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
-        self.ef[L.E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
-        self.ef[L.E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
         self.epoch_start = sumv2
         self.lost_fraction = 0.0  # energy lost so far, in units of the initial energy

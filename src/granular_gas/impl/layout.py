@@ -6,10 +6,14 @@ them from a run's parameters and initial state.  The kernels, the driver and
 the tests import these names from here, so an index has one definition and
 no user writes a bare number.  See ``engine.py`` for the meaning of the
 state (gaps, the relative clock, the renormalised velocities) and
-``queue.py`` for the calendar queue.
+``queue.py`` for the calendar queue.  The kernels' own tuning constants
+(occupancy targets, when the clock's origin moves) stay with the kernels.
 
 numba freezes these module constants into the compiled kernels.
 """
+
+import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -129,3 +133,72 @@ def allocate_queue(n_slots):
     qs = np.zeros(Q_NINT, dtype=np.int64)
     qf = np.zeros(QF_NFLOAT)
     return rows, spill, qs, qf
+
+
+class Arrays(NamedTuple):
+    """Every array the kernels of one run work on (the arguments of ``engine.advance``)."""
+
+    rec: np.ndarray  # (slots, REC_NCOL) float64
+    cold: np.ndarray  # (grains, C_NCOL) float64
+    rows: np.ndarray  # (buckets, ROW) int32
+    spill: np.ndarray  # (slots + 64,) int32
+    qs: np.ndarray  # (Q_NINT,) int64
+    qf: np.ndarray  # (QF_NFLOAT,) float64
+    ef: np.ndarray  # (E_NFLOAT,) float64
+    es: np.ndarray  # (E_NINT,) int64
+    pf: np.ndarray  # (P_NFLOAT,) float64
+    pk: np.ndarray  # (P_NINT,) int64
+
+
+def allocate(params, x, v, renorm_below):
+    """The kernel's arrays for a run of ``params`` (a ``RunParameters``) from the
+    initial state ``x``, ``v`` (sorted positions, velocities, physical units).
+
+    Velocities are scaled by the power of two ``2**K`` that brings max|v| into
+    [0.5, 1), the clock and ``t_c``, ``t_end``, ``delta`` with them; no event
+    is scheduled yet (every ``T`` is inf, the queue empty).
+    """
+    n = x.shape[0]
+    ring = params.boundary == "periodic"
+    vmax = float(np.max(np.abs(v))) if n else 0.0
+    k0 = -math.frexp(vmax)[1] if vmax > 0 else 0
+    n_slots = n if ring else n + 1
+    rec = np.zeros((n_slots, REC_NCOL))
+    # the state is the gaps (see engine.py)
+    if ring:
+        rec[1:n, H] = np.diff(x)
+        rec[0, H] = x[0] + params.length - x[-1]
+    elif n:
+        rec[0, H] = x[0]
+        rec[1:n, H] = np.diff(x)
+        rec[n, H] = params.length - x[-1]
+        rec[n, TL] = -np.inf  # the wall record (see engine.py)
+    rec[:n, V] = np.ldexp(v, k0)
+    rec[:, T] = np.inf
+    cold = np.zeros((n, C_NCOL))
+    cold[:, C_TCOLL] = -np.inf
+    cold[:, C_ZLAST] = -np.inf
+    cold[:, C_ZFIRST] = -1.0
+    rows, spill, qs, qf = allocate_queue(n_slots)
+
+    pf = np.zeros(P_NFLOAT)
+    pf[P_ALPHA] = params.alpha
+    pf[P_WALL_ALPHA] = params.wall_alpha
+    pf[P_LENGTH] = params.length
+    pf[P_RENORM_BELOW] = renorm_below
+    pk = np.zeros(P_NINT, dtype=np.int64)
+    pk[P_BOUNDARY] = RING if ring else WALLS
+    pk[P_REG] = REGULARIZATION_CODES[params.regularization]
+    pk[P_COLLAPSE_RUN] = params.collapse_run
+    pk[P_CHECK_PERIOD] = max(4096, 2 * n_slots)
+
+    ef = np.zeros(E_NFLOAT)
+    es = np.zeros(E_NINT, dtype=np.int64)
+    es[E_K] = k0
+    with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
+        ef[E_SUMV2] = float(np.dot(rec[:n, V], rec[:n, V]))
+    ef[E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
+    # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
+    ef[E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
+    ef[E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
+    return Arrays(rec, cold, rows, spill, qs, qf, ef, es, pf, pk)
