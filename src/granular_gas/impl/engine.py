@@ -48,7 +48,7 @@ collision and cannot re-collide by round-off.
 import numpy as np
 
 from . import queue as Q
-from .jit import jit, jit_inline
+from .jit import jit
 from .layout import (
     C_TCOLL, C_ZFIRST, C_ZFIRST_T, C_ZLAST, C_ZRUN, C_ZSTART,
     E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLL, E_NCUT, E_NMERGE,
@@ -71,14 +71,14 @@ ORIGIN_YEARS = 4.0
 IDLE_SERVICES = 4
 
 
-@jit_inline
+@jit
 def _u(i):
     """An index as unsigned: numba then skips the negative-index wraparound
     (three instructions per array access in the event loop)."""
     return np.uint64(i)
 
 
-@jit_inline
+@jit
 def gap_time(t, h, g):
     """Time at which a gap ``h`` (at time ``t``) closing at speed ``g`` is used up; scalars only.
 
@@ -92,7 +92,7 @@ def gap_time(t, h, g):
     return t + h / g
 
 
-@jit_inline
+@jit
 def _left(s, last):
     """The record of the left end of slot ``s``; its right end is record ``s``.
 
@@ -104,7 +104,7 @@ def _left(s, last):
     return s - 1 if s > 0 else last
 
 
-@jit_inline
+@jit
 def _slot_now(s, t, rec):
     """``(gap, closing speed)`` of slot ``s`` at time ``t`` (for the cold paths)."""
     lg = _left(s, rec.shape[0] - 1)

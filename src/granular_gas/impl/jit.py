@@ -23,15 +23,12 @@ _OPTIONS = dict(nogil=True, fastmath=False, boundscheck=False, error_model="nump
 
 
 def jit(func):
-    """Compile a kernel with the project's flags."""
-    return numba.njit(inline="always", **_OPTIONS)(func)
+    """Compile a kernel with the project's flags.
 
-
-def jit_inline(func):
-    """Compile a small hot helper that numba inlines into its caller.
-
-    Inlining at numba's IR level removes the call and, with it, the atomic
-    reference counting of every array argument, which otherwise costs more
-    than the helper's own work inside the event loop.
+    ``inline="always"``: numba inlines a kernel (at its IR level) into every
+    compiled caller, which for the small hot helpers removes the call and,
+    with it, the atomic reference counting of every array argument, which
+    otherwise costs more than the helper's own work inside the event loop.
+    Called from Python, a kernel is an ordinary compiled function.
     """
     return numba.njit(inline="always", **_OPTIONS)(func)

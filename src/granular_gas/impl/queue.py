@@ -35,7 +35,7 @@ indices and their allocation are in :mod:`.layout`.
 
 import numpy as np
 
-from .jit import jit, jit_inline
+from .jit import jit
 from .layout import (
     QF_INV_WIDTH, QF_WIDTH, Q_BK_SINCE, Q_CUR, Q_EV_SINCE, Q_NENTRIES, Q_NFINITE, Q_NNAN, Q_NSPILL,
     Q_REBUILDS, Q_YEAR_END, Q_YEARS, ROW, SV_NONE, SV_OK, SV_YEAR, T,
@@ -55,7 +55,7 @@ MAX_RETUNE = 64.0
 MIN_WIDTH_REL = 2.0**-50
 
 
-@jit_inline
+@jit
 def bucket(t, cur, inv_width):
     """Absolute bucket of time ``t`` as a float (never before ``cur``)."""
     fb = np.floor(t * inv_width)
@@ -65,7 +65,7 @@ def bucket(t, cur, inv_width):
     return fb
 
 
-@jit_inline
+@jit
 def _push(s, b, rows, spill, qs):
     """Add an entry for slot ``s`` to bucket ``b`` (of this year)."""
     r = b & (rows.shape[0] - 1)
