@@ -53,7 +53,7 @@ from .layout import (
     C_TCOLL, C_ZFIRST, C_ZFIRST_T, C_ZLAST, C_ZRUN, C_ZSTART,
     E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLL, E_NCUT, E_NMERGE,
     E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
-    E_T_NOW, E_T_STOP, E_TC, E_WALL_LOSS,
+    E_T_NOW, E_T_STOP, E_TC,
     H, P_ALPHA, P_BOUNDARY, P_CHECK_PERIOD, P_COLLAPSE_RUN, P_REG, P_RENORM_BELOW, P_WALL_ALPHA,
     REG_CUTOFF, REG_TC, RING,
     ST_BUDGET, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
@@ -256,7 +256,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     t_now = ef[E_T_NOW]
     sumv2 = ef[E_SUMV2]
     loss = ef[E_LOSS]
-    wall_loss = ef[E_WALL_LOSS]
     tc_int = ef[E_TC]
     delta_int = ef[E_DELTA]
     r_acc = ef[E_R_ACC]
@@ -419,7 +418,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             if not elastic:
                 dl = wall_loss_coef * vi * vi
                 loss += dl
-                wall_loss += dl
             sumv2 += nv * nv - vi * vi
             nwall += 1
         else:
@@ -544,7 +542,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     ef[E_T_NOW] = t_now
     ef[E_SUMV2] = sumv2
     ef[E_LOSS] = loss
-    ef[E_WALL_LOSS] = wall_loss
     ef[E_R_ACC] = r_acc
     es[E_NCOLL] = ncoll
     es[E_NWALL] = nwall
@@ -614,9 +611,8 @@ def renormalise(k, rec, cold, qf, ef, es):
     ef[E_DELTA] *= up
     ef[E_SUMV2] *= up * up
     ef[E_LOSS] *= up * up
-    ef[E_WALL_LOSS] *= up * up
     ef[E_COLLAPSE_T] *= down
     ef[E_T_STOP] *= down
-    qf[0] *= down  # QF_WIDTH
-    qf[1] *= up  # QF_INV_WIDTH
+    qf[Q.QF_WIDTH] *= down
+    qf[Q.QF_INV_WIDTH] *= up
     es[E_K] += k

@@ -58,15 +58,14 @@ P_NINT = 4
 E_T_NOW = 0  # internal clock, relative to the origin
 E_SUMV2 = 1  # sum of v_int**2, kept incrementally
 E_LOSS = 2  # sum of v_int**2 lost in collisions since the last renormalisation
-E_WALL_LOSS = 3  # part of E_LOSS lost at the walls
-E_TC = 4  # t_c in internal time units
-E_DELTA = 5  # delta in internal velocity units
-E_R_ACC = 6  # sum over collisions of g**2 / T_int (collision-averaged <g^2>/T)
-E_COLLAPSE_T = 7  # internal time of the collapse onset (relative to the origin)
-E_ORIGIN_HI = 8  # the clock's origin in internal units: the rounded sum ...
-E_ORIGIN_LO = 9  # ... and its rounding error (a two-double sum)
-E_T_STOP = 10  # stop time (internal, relative to the origin; inf: none), kept here so that chunking cannot change it
-E_NFLOAT = 11
+E_TC = 3  # t_c in internal time units
+E_DELTA = 4  # delta in internal velocity units
+E_R_ACC = 5  # sum over collisions of g**2 / T_int (collision-averaged <g^2>/T)
+E_COLLAPSE_T = 6  # internal time of the collapse onset (relative to the origin)
+E_ORIGIN_HI = 7  # the clock's origin in internal units: the rounded sum ...
+E_ORIGIN_LO = 8  # ... and its rounding error (a two-double sum)
+E_T_STOP = 9  # stop time (internal, relative to the origin; inf: none), kept here so that chunking cannot change it
+E_NFLOAT = 10
 # -- integer state ``es`` ---------------------------------------------------------------
 E_NCOLL = 0  # grain-grain collisions N (tau = 2N/n)
 E_NWALL = 1  # wall collisions
@@ -110,9 +109,8 @@ Q_NFINITE = 4  # slots with a pending event
 Q_EV_SINCE = 5  # pops since the last occupancy check
 Q_BK_SINCE = 6  # buckets stepped over since the last occupancy check
 Q_REBUILDS = 7  # width re-tunes and rebuilds
-Q_YEARS = 8  # years ended
-Q_NNAN = 9  # slots whose time was nan at the last sweep (a non-finite state)
-Q_NINT = 10
+Q_NNAN = 8  # slots whose time was nan at the last sweep (a non-finite state)
+Q_NINT = 9
 # float64 state ``qf``
 QF_WIDTH = 0
 QF_INV_WIDTH = 1

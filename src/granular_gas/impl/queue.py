@@ -38,7 +38,7 @@ import numpy as np
 from .jit import jit
 from .layout import (
     QF_INV_WIDTH, QF_WIDTH, Q_BK_SINCE, Q_CUR, Q_EV_SINCE, Q_NENTRIES, Q_NFINITE, Q_NNAN, Q_NSPILL,
-    Q_REBUILDS, Q_YEAR_END, Q_YEARS, ROW, SV_NONE, SV_OK, SV_YEAR, T,
+    Q_REBUILDS, Q_YEAR_END, ROW, SV_NONE, SV_OK, SV_YEAR, T,
 )
 
 # Re-tune the width when a bucket holds on average more than OCC_HIGH or
@@ -158,7 +158,6 @@ def restart_year(t_now, rec, rows, spill, qs, qf):
     The engine calls it after moving the clock's origin: all bucket indices
     change, so the year is refilled from the slot times; O(slots + buckets).
     """
-    qs[Q_YEARS] += 1
     qs[Q_CUR] = np.int64(np.floor(t_now * qf[QF_INV_WIDTH]))
     refill(rec, rows, spill, qs, qf)
     if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
@@ -168,7 +167,6 @@ def restart_year(t_now, rec, rows, spill, qs, qf):
 @jit
 def new_year(t_now, rec, rows, spill, qs, qf):
     """Start the next year: sweep the slot times for its events."""
-    qs[Q_YEARS] += 1
     m = rows.shape[0]
     old_end = qs[Q_YEAR_END]
     cur = qs[Q_CUR]
