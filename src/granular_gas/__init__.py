@@ -5,38 +5,10 @@
 >>> gg.write_netcdf(ds, "run.nc")
 """
 
-import functools
-import hashlib
-import pathlib
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("granular-gas")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
-
-
-@functools.lru_cache(maxsize=None)
-def code_digest():
-    """A hash of the package's own source files.
-
-    The workflow passes it to every rule as a parameter, so a change of the
-    engine (which Snakemake cannot see inside imported modules) reruns what
-    depends on it.
-    """
-    h = hashlib.sha256()
-    root = pathlib.Path(__file__).parent
-    for path in sorted(root.rglob("*.py")):
-        h.update(path.relative_to(root).as_posix().encode())
-        h.update(b"\0")
-        h.update(path.read_bytes())
-        h.update(b"\0")
-    return h.hexdigest()[:16]
-
-
-from .driver import simulate  # noqa: E402
-from .output import open_run, write_netcdf  # noqa: E402
-from .params import ParameterError, RunParameters  # noqa: E402
+from .provenance import __version__, code_digest
+from .driver import simulate
+from .output import open_run, write_netcdf
+from .params import ParameterError, RunParameters
 
 
 def warm_up():

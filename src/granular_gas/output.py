@@ -19,9 +19,9 @@ import os
 import numpy as np
 import xarray as xr
 
-from . import __version__, code_digest
 from .atomic import atomic_path
 from .impl import layout as L
+from .provenance import __version__, code_digest, command_line, software_versions
 
 UNIT_NOTE = "reduced units: grain mass 1, lengths in units of the line length's unit, velocities in units of v_max's unit"
 
@@ -121,8 +121,8 @@ def _global_attributes(run):
         "title": "Free cooling of a one-dimensional granular gas (event-driven simulation)",
         "source": f"granular-gas {__version__}",
         "code_digest": code_digest(),
-        "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} granular_gas.simulate; command: {_command_line()}",
-        "software": _versions(),
+        "history": f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} granular_gas.simulate; command: {command_line()}",
+        "software": software_versions(),
         "units_note": UNIT_NOTE,
         "temperature_convention": "T = <v^2> (twice the kinetic energy per grain); Haff: T = T0 exp(-2 gamma tau)",
         "parameters_hash": p.digest(),
@@ -170,27 +170,6 @@ def _global_attributes(run):
     for key, value in p.as_dict().items():
         attrs[key] = _attr(value)
     return attrs
-
-
-def _versions():
-    """The versions of Python and of every package the result depends on (provenance)."""
-    import platform
-    from importlib.metadata import PackageNotFoundError, version
-
-    parts = [f"python {platform.python_version()}", f"granular-gas {__version__}"]
-    for name in ("numpy", "numba", "xarray", "netCDF4", "pandas"):
-        try:
-            parts.append(f"{name} {version(name)}")
-        except PackageNotFoundError:
-            parts.append(f"{name} not installed")
-    return "; ".join(parts)
-
-
-def _command_line():
-    import shlex
-    import sys
-
-    return " ".join(shlex.quote(a) for a in sys.argv) if sys.argv and sys.argv[0] else "(interactive)"
 
 
 def _status_message(status):

@@ -16,7 +16,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from . import __version__
+from .provenance import __version__
 from .impl import sticky as S
 
 
