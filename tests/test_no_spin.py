@@ -33,12 +33,12 @@ def test_a_state_turning_non_finite_mid_run_stops_with_a_status(bad):
     # kernel itself must notice (inf: the next collision gives nan; nan: its
     # slots can never come due) and stop, well within the event budget
     run = driver.Run(gg.RunParameters(n=200, length=200.0, alpha=0.9, tau_end=1e6, max_events=10**7, seed=1))
-    run.rec[57, L.V] = bad
-    run._reschedule()
+    run.state.rec[57, L.V] = bad
+    run.state.reschedule()
     t = time.perf_counter()
-    ds = run.execute()
-    assert ds.attrs["status"] == "non_finite"
-    assert ds.attrs["events"] < 10**5
+    result = run.execute()
+    assert result.status == "non_finite"
+    assert result.events < 10**5
     assert time.perf_counter() - t < 10
 
 

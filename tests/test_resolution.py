@@ -9,6 +9,7 @@ import pytest
 
 import granular_gas as gg
 import granular_gas.driver as driver
+import granular_gas.simulation as simulation
 from granular_gas.impl import layout as L
 from conftest import three_grain_collisions
 
@@ -17,9 +18,9 @@ import reference  # noqa: E402
 
 
 def _run(**kw):
-    """A finished Run (for its internal counters) and its Dataset."""
+    """A finished Run (for its kernel state's counters) and its Dataset."""
     run = driver.Run(gg.RunParameters(**kw))
-    return run, run.execute()
+    return run, simulation.dataset(run.execute())
 
 
 def test_event_by_event_against_a_plain_engine_with_absolute_positions():
@@ -104,7 +105,7 @@ def test_figure6_tc_case_has_almost_no_zero_time_collisions(seed):
     # the clusters' gaps lie far below ulp(L) = 2e-12: they are resolved
     g = ds.gap.values[0]
     assert g[g > 0].min() < 1e-16 * 1e4
-    assert run.es[L.E_SHIFTS] > 10  # the clock's origin moved
+    assert run.state.es[L.E_SHIFTS] > 10  # the clock's origin moved
 
 
 def test_long_tc_run_reaches_t_end_without_collapse():
@@ -123,11 +124,11 @@ def test_renormalisation_is_bit_transparent_with_origin_moves(monkeypatch):
     kw = dict(n=20, length=20.0, alpha=0.9, tau_end=1000, regularization="tc", t_c=1e-8, seed=5,
               record_tau=np.arange(0, 1001.0, 50), snapshot_tau=[500, 1000])
     run, with_renorm = _run(**kw)
-    assert with_renorm.attrs["renormalisations"] >= 20 and run.es[L.E_SHIFTS] >= 20
+    assert with_renorm.attrs["renormalisations"] >= 20 and run.state.es[L.E_SHIFTS] >= 20
     monkeypatch.setattr(driver, "RENORM_BELOW", -np.inf)
     run0, without = _run(**kw)
     assert without.attrs["renormalisations"] == 0
-    assert run0.es[L.E_SHIFTS] == run.es[L.E_SHIFTS]
+    assert run0.state.es[L.E_SHIFTS] == run.state.es[L.E_SHIFTS]
     assert with_renorm.attrs["collisions"] == without.attrs["collisions"]
     for name in ("x", "v", "gap", "t"):
         np.testing.assert_array_equal(with_renorm[name].values, without[name].values)
@@ -139,17 +140,17 @@ def test_physical_time_is_exact_across_origin_moves():
     # whatever the origin: 10^5 hits and many origin moves later
     run, ds = _run(x0=[5.0], v0=[1.0], length=10.0, wall_alpha=1.0, t_end=1e6 + 5.0, final_state=True, record_tau=[0])
     assert ds.attrs["wall_hits"] == 100_001
-    assert run.es[L.E_SHIFTS] > 100
+    assert run.state.es[L.E_SHIFTS] > 100
     assert ds.attrs["final_t"] == 1e6 + 5.0
     assert float(ds.x_final[0]) == 10.0
     # the clock itself, not the reported t_end: origin plus relative time
-    assert run.physical_time(run.ef[L.E_T_NOW]) == 1e6 + 5.0
+    assert run.state.physical_time(run.state.ef[L.E_T_NOW]) == 1e6 + 5.0
 
 
 def test_gaps_are_the_state_and_sum_to_the_length():
     # walls: the n + 1 gaps (two at the walls) add up to L to round-off
     run, ds = _run(n=500, length=500.0, alpha=0.8, tau_end=200, seed=4, snapshot_tau=[200], regularization="tc", t_c=1e-6)
-    h = run._gaps()
+    h = run.state.gaps()
     assert h.shape == (501,)
     assert abs(h.sum() - 500.0) < 1e-9
     np.testing.assert_array_equal(ds.gap.values[0], h[1:500])

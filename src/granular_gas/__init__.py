@@ -5,10 +5,26 @@
 >>> gg.write_netcdf(ds, "run.nc")
 """
 
-from .provenance import __version__, code_digest
-from .driver import simulate
-from .output import open_run, write_netcdf
+import importlib
+
 from .params import ParameterError, RunParameters
+from .provenance import __version__, code_digest
+
+# loaded on first use, so that importing a part of the package (the driver of
+# a simulation job, say) does not import xarray and pandas with it
+_LAZY = {"simulate": "simulation", "open_run": "output", "write_netcdf": "output"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
 
 
 def warm_up():
@@ -17,6 +33,8 @@ def warm_up():
     Run it once before starting parallel jobs, so that they only read the
     on-disk cache and never race to write it.
     """
+    from .simulation import simulate
+
     simulate(n=8, length=8.0, alpha=0.9, tau_end=2, record_tau=[0, 1], snapshot_tau=[1], histogram_tau=[1], moments_tau=[1], final_state=True)
     simulate(n=8, length=8.0, alpha=0.9, tau_end=2, boundary="periodic", regularization="tc", t_c=1e-9)
 

@@ -138,7 +138,7 @@ def _simulate(args):
     except (ParameterError, TargetError) as err:
         print(f"granular-gas: error: {err}", file=sys.stderr)
         return 2
-    from .driver import simulate
+    from .simulation import simulate
     from .output import write_netcdf
 
     ds = simulate(params=params, progress=not args.quiet)

@@ -1,4 +1,4 @@
-"""Self-describing results: the run's Dataset and atomic netCDF4 files.
+"""Self-describing results: a run's Dataset and atomic netCDF4 files.
 
 Every variable carries ``units`` and ``long_name`` (reduced units: ``"1"``
 with the reduction in ``long_name``); global attributes carry the resolved
@@ -13,14 +13,12 @@ from __future__ import annotations
 import datetime
 import hashlib
 import json
-import math
 import os
 
 import numpy as np
 import xarray as xr
 
 from .atomic import atomic_path
-from .impl import layout as L
 from .provenance import __version__, code_digest, command_line, software_versions
 
 UNIT_NOTE = "reduced units: grain mass 1, lengths in units of the line length's unit, velocities in units of v_max's unit"
@@ -41,81 +39,67 @@ def _attr(value):
     return value
 
 
-def describe(run):
-    """The Dataset of a finished :class:`granular_gas.driver.Run`."""
-    p = run.p
+def describe(result):
+    """The Dataset of a :class:`~granular_gas.result.RunResult`: its records as
+    variables with units and long names, the rest as global attributes."""
     data_vars = {}
     coords = {}
-    rec = run.records
-    if rec["tau"]:
-        coords["tau"] = ("tau", np.asarray(rec["tau"]), {"long_name": "grain-grain collisions per grain, tau = 2N/n", "units": "1"})
-        ln_t = np.asarray(rec["ln_T"])
-        data_vars["ln_T"] = _var("tau", ln_t, "natural log of the granular temperature T = <v^2> (exact; use it where T underflows)")
-        data_vars["T"] = _var("tau", np.exp(ln_t), "granular temperature T = <v^2> (mean square velocity per grain; 0 where it underflows float64)")
+    rec = result.records
+    if rec is not None:
+        coords["tau"] = ("tau", rec["tau"], {"long_name": "grain-grain collisions per grain, tau = 2N/n", "units": "1"})
+        data_vars["ln_T"] = _var("tau", rec["ln_T"], "natural log of the granular temperature T = <v^2> (exact; use it where T underflows)")
+        data_vars["T"] = _var("tau", np.exp(rec["ln_T"]), "granular temperature T = <v^2> (mean square velocity per grain; 0 where it underflows float64)")
         data_vars["t"] = _var("tau", rec["t"], "physical time since the start (inf beyond 1.8e308: use ln_t)")
         data_vars["ln_t"] = _var("tau", rec["ln_t"], "natural log of the physical time (exact at any magnitude; -inf at t = 0)")
-        data_vars["wall_hits"] = _var("tau", np.asarray(rec["wall_hits"], dtype=np.int64), "wall collisions so far")
-        data_vars["zero_time_collisions"] = _var("tau", np.asarray(rec["zero_time"], dtype=np.int64), "events so far that took zero floating-point time")
-        data_vars["tc_elastic_collisions"] = _var("tau", np.asarray(rec["tc_elastic"], dtype=np.int64), "collisions so far made elastic by the TC model")
-        data_vars["cutoff_elastic_collisions"] = _var("tau", np.asarray(rec["cutoff_elastic"], dtype=np.int64), "collisions so far made elastic by the velocity cutoff")
+        data_vars["wall_hits"] = _var("tau", rec["wall_hits"], "wall collisions so far")
+        data_vars["zero_time_collisions"] = _var("tau", rec["zero_time"], "events so far that took zero floating-point time")
+        data_vars["tc_elastic_collisions"] = _var("tau", rec["tc_elastic"], "collisions so far made elastic by the TC model")
+        data_vars["cutoff_elastic_collisions"] = _var("tau", rec["cutoff_elastic"], "collisions so far made elastic by the velocity cutoff")
         data_vars["R"] = _var(
             "tau", rec["R"],
             "collision average of g^2/(4T) since the previous record (-d ln T/d tau = (1 - alpha^2) R without walls)",
         )
-    if run.snapshots:
-        coords["snapshot_tau"] = ("snapshot_tau", np.asarray([s[0] for s in run.snapshots]), {"long_name": "tau of the snapshot", "units": "1"})
-        data_vars["x"] = _var(("snapshot_tau", "grain"), np.stack([s[1] for s in run.snapshots]), "grain position (on a ring folded into [0, L))")
-        data_vars["v"] = _var(("snapshot_tau", "grain"), np.stack([s[2] for s in run.snapshots]), "grain velocity")
+    snap = result.snapshots
+    if snap is not None:
+        coords["snapshot_tau"] = ("snapshot_tau", snap["tau"], {"long_name": "tau of the snapshot", "units": "1"})
+        data_vars["x"] = _var(("snapshot_tau", "grain"), snap["x"], "grain position (on a ring folded into [0, L))")
+        data_vars["v"] = _var(("snapshot_tau", "grain"), snap["v"], "grain velocity")
         data_vars["gap"] = _var(
-            ("snapshot_tau", "pair"), np.stack([s[3] for s in run.snapshots]),
+            ("snapshot_tau", "pair"), snap["gap"],
             "gap x[i+1] - x[i] between neighbours (on a ring the last is the gap across the seam)",
         )
-    if run.histograms:
-        edges = run._histogram_edges()
-        coords["histogram_tau"] = ("histogram_tau", np.asarray([h[0] for h in run.histograms]), {"long_name": "tau of the histogram", "units": "1"})
+    hist = result.histograms
+    if hist is not None:
+        edges = hist["edges"]
+        coords["histogram_tau"] = ("histogram_tau", hist["tau"], {"long_name": "tau of the histogram", "units": "1"})
         coords["c"] = ("c", 0.5 * (edges[1:] + edges[:-1]), {"long_name": "scaled velocity v/sqrt(T), bin centre", "units": "1"})
         coords["c_edge"] = ("c_edge", edges, {"long_name": "scaled velocity v/sqrt(T), bin edges", "units": "1"})
-        data_vars["histogram"] = _var(("histogram_tau", "c"), np.stack([h[2] for h in run.histograms]).astype(np.int64), "grains per bin of v/sqrt(T)")
-        data_vars["histogram_ln_T"] = _var("histogram_tau", [h[1] for h in run.histograms], "ln T at the histogram")
-        data_vars["histogram_below"] = _var("histogram_tau", np.asarray([h[3] for h in run.histograms], dtype=np.int64), "grains below the first bin")
-        data_vars["histogram_above"] = _var("histogram_tau", np.asarray([h[4] for h in run.histograms], dtype=np.int64), "grains above the last bin")
-    if run.moments:
-        m = np.asarray([mm[1:] for mm in run.moments])
-        coords["moments_tau"] = ("moments_tau", np.asarray([mm[0] for mm in run.moments]), {"long_name": "tau of the moments", "units": "1"})
-        data_vars["c2"] = _var("moments_tau", m[:, 0], "<c^2>, c = v/sqrt(T) (1 by construction)")
-        data_vars["c4"] = _var("moments_tau", m[:, 1], "<c^4> (kurtosis; 3 for a Gaussian, 1.8 for a uniform distribution)")
-        data_vars["g1"] = _var("moments_tau", m[:, 2], "<|c_i - c_j|> over all pairs of grains")
-        data_vars["g3"] = _var("moments_tau", m[:, 3], "<|c_i - c_j|^3> over all pairs of grains")
+        data_vars["histogram"] = _var(("histogram_tau", "c"), hist["counts"], "grains per bin of v/sqrt(T)")
+        data_vars["histogram_ln_T"] = _var("histogram_tau", hist["ln_T"], "ln T at the histogram")
+        data_vars["histogram_below"] = _var("histogram_tau", hist["below"], "grains below the first bin")
+        data_vars["histogram_above"] = _var("histogram_tau", hist["above"], "grains above the last bin")
+    mom = result.moments
+    if mom is not None:
+        coords["moments_tau"] = ("moments_tau", mom["tau"], {"long_name": "tau of the moments", "units": "1"})
+        data_vars["c2"] = _var("moments_tau", mom["c2"], "<c^2>, c = v/sqrt(T) (1 by construction)")
+        data_vars["c4"] = _var("moments_tau", mom["c4"], "<c^4> (kurtosis; 3 for a Gaussian, 1.8 for a uniform distribution)")
+        data_vars["g1"] = _var("moments_tau", mom["g1"], "<|c_i - c_j|> over all pairs of grains")
+        data_vars["g3"] = _var("moments_tau", mom["g3"], "<|c_i - c_j|^3> over all pairs of grains")
         data_vars["chaos_rate"] = _var(
-            "moments_tau", m[:, 3] / (4.0 * np.where(m[:, 2] > 0, m[:, 2], 1.0)),
+            "moments_tau", mom["chaos_rate"],
             "molecular-chaos prediction of -d ln T/d tau / (1 - alpha^2) = <|g|^3>/(4 T <|g|>)",
         )
-    if p.final_state:
-        xf = run._positions()
-        vf = np.ldexp(run.v, -run.k)
-        if run.ring:
-            # start the list at the grain nearest 0, so that positions increase
-            # and the state is a valid x0, v0 for a restart
-            first = int(np.argmin(xf))
-            xf, vf = np.roll(xf, -first), np.roll(vf, -first)
-        data_vars["x_final"] = _var("grain", xf, "final grain position (on a ring: from the grain nearest 0)")
-        data_vars["v_final"] = _var("grain", vf, "final grain velocity")
+    if result.x_final is not None:
+        data_vars["x_final"] = _var("grain", result.x_final, "final grain position (on a ring: from the grain nearest 0)")
+        data_vars["v_final"] = _var("grain", result.v_final, "final grain velocity")
 
     ds = xr.Dataset(data_vars=data_vars, coords=coords)
-    ds.attrs.update(_global_attributes(run))
+    ds.attrs.update(_global_attributes(result))
     return ds
 
 
-def _global_attributes(run):
-    p = run.p
-    n = run.n
-    ncoll = run.ncoll
-    nwall = int(run.es[L.E_NWALL])
-    ntc = int(run.es[L.E_NTC])
-    ncut = int(run.es[L.E_NCUT])
-    exact = float(np.dot(run.v, run.v))
-    final_fraction = math.ldexp(exact / run.sumv2_0, -2 * (run.k - run.k0)) if run.sumv2_0 > 0 else 0.0
-    ledger = abs(1.0 - final_fraction - run.lost_fraction) if run.sumv2_0 > 0 else 0.0
+def _global_attributes(r):
+    p = r.params
     attrs = {
         "Conventions": "CF-1.10",
         "title": "Free cooling of a one-dimensional granular gas (event-driven simulation)",
@@ -127,33 +111,33 @@ def _global_attributes(run):
         "temperature_convention": "T = <v^2> (twice the kinetic energy per grain); Haff: T = T0 exp(-2 gamma tau)",
         "parameters_hash": p.digest(),
         "parameters_json": json.dumps(p.as_dict(), sort_keys=True),
-        "status": run.status,
-        "status_message": _status_message(run.status),
-        "collisions": ncoll,
-        "wall_hits": nwall,
-        "events": ncoll + nwall,
-        "final_tau": 2.0 * ncoll / n,
-        "final_ln_T": run.ln_temperature(exact),
-        "final_t": run.physical_time(),
-        "final_ln_t": run.ln_time(),
-        "wall_time_s": run.run_seconds,
-        "collisions_per_second": (ncoll + nwall) / run.run_seconds if run.run_seconds > 0 else 0.0,
-        "zero_time_collisions": int(run.es[L.E_NZERO]),
-        "tc_elastic_collisions": ntc,
-        "cutoff_elastic_collisions": ncut,
-        "regularized_fraction": (ntc + ncut) / (ncoll + nwall) if ncoll + nwall else 0.0,
-        "renormalisations": run.renormalisations,
-        "queue_rebuilds": int(run.qs[L.Q_REBUILDS]),
-        "energy_ledger_error": ledger,
-        "energy_ledger_epoch_error_max": run.ledger_epoch_max,
-        "energy_sum_drift_max": run.energy_drift_max,
-        "com_velocity_removed": run.com_removed,
-        "collapse_detected": int(run.collapse is not None),
+        "status": r.status,
+        "status_message": r.status_message,
+        "collisions": r.collisions,
+        "wall_hits": r.wall_hits,
+        "events": r.events,
+        "final_tau": r.final_tau,
+        "final_ln_T": r.final_ln_T,
+        "final_t": r.final_t,
+        "final_ln_t": r.final_ln_t,
+        "wall_time_s": r.wall_time_s,
+        "collisions_per_second": r.collisions_per_second,
+        "zero_time_collisions": r.zero_time_collisions,
+        "tc_elastic_collisions": r.tc_elastic_collisions,
+        "cutoff_elastic_collisions": r.cutoff_elastic_collisions,
+        "regularized_fraction": r.regularized_fraction,
+        "renormalisations": r.renormalisations,
+        "queue_rebuilds": r.queue_rebuilds,
+        "energy_ledger_error": r.energy_ledger_error,
+        "energy_ledger_epoch_error_max": r.energy_ledger_epoch_error_max,
+        "energy_sum_drift_max": r.energy_sum_drift_max,
+        "com_velocity_removed": r.com_velocity_removed,
+        "collapse_detected": int(r.collapse is not None),
     }
-    if run.ring:
-        attrs["momentum_drift_max"] = run.momentum_drift_max
-    if run.collapse is not None:
-        c = run.collapse
+    if r.momentum_drift_max is not None:
+        attrs["momentum_drift_max"] = r.momentum_drift_max
+    if r.collapse is not None:
+        c = r.collapse
         attrs.update({
             "collapse_tau": c["tau"],
             "collapse_t": c["t"],
@@ -164,18 +148,13 @@ def _global_attributes(run):
             "collapse_last_grain": c["last_grain"],
             "collapse_grains": c["grains"],
             "collapse_position": c["position"],
-            "zero_time_after_collapse": int(run.es[L.E_NZERO_AFTER]),
-            "zero_time_fraction_after_collapse": int(run.es[L.E_NZERO_AFTER]) / max(1, ncoll + nwall - int(run.es[L.E_COLLAPSE_N])),
+            "zero_time_after_collapse": c["zero_time_after"],
+            "zero_time_fraction_after_collapse": c["zero_time_fraction_after"],
         })
     for key, value in p.as_dict().items():
         attrs[key] = _attr(value)
+    attrs["missing_records"] = "; ".join(r.missing_records) if r.missing_records else "none"
     return attrs
-
-
-def _status_message(status):
-    from .driver import STATUS_MESSAGES
-
-    return STATUS_MESSAGES.get(status, status)
 
 
 CHECKSUM_ATTR = "content_sha256"

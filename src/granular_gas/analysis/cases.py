@@ -12,7 +12,8 @@ import time
 
 import numpy as np
 
-from ..driver import initial_state, simulate
+from ..simulation import simulate
+from ..state import initial_state
 from ..params import ParameterError, RunParameters
 
 NO_COLLAPSE = "no collapse"

@@ -18,7 +18,7 @@ import pandas as pd
 
 from ..analysis.ensemble import temperature_series
 from ..analysis.calibration import calibration_table, estimator_numbers
-from ..driver import simulate
+from ..simulation import simulate
 from ..workflow import stream_seed
 from .haff import point_fits
 

@@ -10,7 +10,7 @@ import logging
 import pandas as pd
 
 from ..analysis.cases import describe_run, elastic_error
-from ..driver import simulate
+from ..simulation import simulate
 
 log = logging.getLogger("granular_gas")
 

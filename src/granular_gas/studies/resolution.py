@@ -17,7 +17,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..driver import simulate
+from ..simulation import simulate
 from ..workflow import stream_seed
 
 log = logging.getLogger("granular_gas")

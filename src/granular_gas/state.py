@@ -1,0 +1,186 @@
+"""The kernel's state of one run and what it means in physical units.
+
+:class:`KernelState` holds the arrays the kernels work on (laid out and
+allocated by :mod:`.impl.layout`) and converts the engine's internal units
+back: velocities are ``v * 2**K``, the clock ``t * 2**-K`` relative to a
+moving origin (see ``impl/engine.py``).  It keeps the energy ledger across
+the renormalisations that change ``K``.  The driver decides when to advance,
+renormalise and observe.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import observations as O
+from .impl import engine as E
+from .impl import layout as L
+from .impl import queue as Q
+
+LN2 = math.log(2.0)
+
+
+def initial_state(params):
+    """Positions and velocities at t = 0 (physical units), and the removed mean velocity."""
+    if params.x0 is not None:
+        x = np.array(params.x0, dtype=float)
+        v = np.array(params.v0, dtype=float)
+    else:
+        rng = np.random.default_rng(params.seed)
+        x = np.sort(rng.uniform(0.0, params.length, params.n))
+        if params.init == "uniform":
+            v = rng.uniform(-params.v_max, params.v_max, params.n)
+        else:
+            v = rng.normal(0.0, params.v_max / math.sqrt(3.0), params.n)
+    com = 0.0
+    if params.boundary == "periodic":
+        com = float(np.mean(v))
+        v = v - com
+    return x, v, com
+
+
+class KernelState:
+    """The arrays of one run, its clock and temperature in physical units, its energy ledger."""
+
+    def __init__(self, params, renorm_below):
+        self.p = params
+        self.n = params.n
+        self.ring = params.boundary == "periodic"
+        x, v, self.com_removed = initial_state(params)
+        (self.rec, self.cold, self.rows, self.spill, self.qs, self.qf,
+         self.ef, self.es, self.pf, self.pk) = L.allocate(params, x, v, renorm_below)
+        self.k0 = int(self.es[L.E_K])
+        sumv2 = float(self.ef[L.E_SUMV2])
+        # on a ring positions are anchored at the centre of mass, fixed in its frame
+        self.x_cm = float(np.mean(x)) if self.ring else None
+        self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
+        self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
+        self.epoch_start = sumv2
+        self.lost_fraction = 0.0  # energy lost so far, in units of the initial energy
+        self.ledger_epoch_max = 0.0
+        self.energy_drift_max = 0.0
+        self.momentum_drift_max = 0.0
+        self.renormalisations = 0
+        self.t_final = None  # the exact physical end time, once t_end is reached
+        self.reschedule()
+
+    @property
+    def k(self):
+        return int(self.es[L.E_K])
+
+    @property
+    def v(self):
+        """Internal velocities (a view)."""
+        return self.rec[: self.n, L.V]
+
+    @property
+    def ncoll(self):
+        return int(self.es[L.E_NCOLL])
+
+    def tau(self):
+        return 2.0 * self.ncoll / self.n
+
+    def ln_temperature(self, sumv2=None):
+        s = self.ef[L.E_SUMV2] if sumv2 is None else sumv2
+        if s <= 0:
+            return -np.inf
+        return math.log(s / self.n) - 2.0 * self.k * LN2
+
+    def _absolute(self, t_int=None):
+        """Internal time since the start: origin plus the relative clock ``t_int``."""
+        t = self.ef[L.E_T_NOW] if t_int is None else t_int
+        return self.ef[L.E_ORIGIN_HI] + (self.ef[L.E_ORIGIN_LO] + t)
+
+    def physical_time(self, t_int=None):
+        """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
+        if t_int is None and self.t_final is not None:
+            return self.t_final
+        try:
+            return math.ldexp(self._absolute(t_int), self.k)
+        except OverflowError:
+            return math.inf
+
+    def ln_time(self, t_int=None):
+        """Natural log of the physical time, exact at any magnitude (-inf at t = 0)."""
+        if t_int is None and self.t_final is not None:
+            return math.log(self.t_final) if self.t_final > 0 else -math.inf
+        t = self._absolute(t_int)
+        return math.log(t) + self.k * LN2 if t > 0 else -math.inf
+
+    def reschedule(self):
+        """Schedule every slot's next event from now and rebuild the queue."""
+        t = self.ef[L.E_T_NOW]
+        E.schedule_all(t, self.rec, self.pf, self.pk)
+        Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
+
+    def advance(self, n_target, budget):
+        """Run the kernel (see :func:`impl.engine.advance`); return its status code."""
+        return E.advance(
+            self.rec, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es, self.pf, self.pk,
+            n_target, budget,
+        )
+
+    def close_epoch(self, finite=True):
+        """Check the energy ledger of the epoch since the last renormalisation
+        (not for a state that is or started non-finite); return the exact sum of v^2."""
+        if not self.finite_start or not finite:
+            return self.ef[L.E_SUMV2]
+        exact = float(np.dot(self.v, self.v))
+        inc = self.ef[L.E_SUMV2]
+        loss = self.ef[L.E_LOSS]
+        if self.epoch_start > 0:
+            err = abs(self.epoch_start - exact - loss) / self.epoch_start
+            self.ledger_epoch_max = max(self.ledger_epoch_max, err)
+        if exact > 0:
+            self.energy_drift_max = max(self.energy_drift_max, abs(inc - exact) / exact)
+        scale = -2 * (self.k - self.k0)
+        self.lost_fraction += math.ldexp(loss / self.sumv2_0, scale) if self.sumv2_0 > 0 else 0.0
+        self.ef[L.E_SUMV2] = exact
+        self.ef[L.E_LOSS] = 0.0
+        return exact
+
+    def momentum_drift(self):
+        """Keep the worst relative drift of the total momentum (a ring's check)."""
+        total = float(np.sum(np.abs(self.v)))
+        drift = abs(float(np.sum(self.v))) / total if total > 0 else 0.0
+        self.momentum_drift_max = max(self.momentum_drift_max, drift)
+
+    def renormalise(self):
+        """Bring the internal temperature back to about 1 by a power of two (exact);
+        False if that is impossible because every grain is at rest."""
+        exact = self.close_epoch()
+        if exact <= 0.0:
+            return False
+        if self.ring:
+            # momentum is conserved, so its round-off drift would be scaled up
+            # by every renormalisation while the thermal speeds are not: remove it
+            self.momentum_drift()
+            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.pk)
+            exact = float(np.dot(self.v, self.v))
+            self.ef[L.E_SUMV2] = exact
+        k = int(round(-0.5 * math.log2(exact / self.n)))
+        E.renormalise(k, self.rec, self.cold, self.qf, self.ef, self.es)
+        if self.ring:
+            self.reschedule()
+        self.epoch_start = self.ef[L.E_SUMV2]
+        self.renormalisations += 1
+        return True
+
+    def ledger_error(self):
+        """|1 - (energy now + energy lost) / initial energy| over the whole run."""
+        if not self.sumv2_0 > 0:
+            return 0.0
+        exact = float(np.dot(self.v, self.v))
+        final_fraction = math.ldexp(exact / self.sumv2_0, -2 * (self.k - self.k0))
+        return abs(1.0 - final_fraction - self.lost_fraction)
+
+    # -- positions -------------------------------------------------------
+    def gaps(self):
+        """Every slot's gap now (see :func:`observations.gaps`)."""
+        return O.gaps(self.ef[L.E_T_NOW], self.rec, self.pk)
+
+    def unwrapped_positions(self, h):
+        """Positions in index order from the gaps ``h`` (see :func:`observations.unwrapped_positions`)."""
+        return O.unwrapped_positions(h, self.n, self.p.length, self.ring, self.x_cm)
