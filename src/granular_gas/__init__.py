@@ -12,7 +12,7 @@ from .provenance import __version__, code_digest
 
 # loaded on first use, so that importing a part of the package (the driver of
 # a simulation job, say) does not import xarray and pandas with it
-_LAZY = {"simulate": "simulation", "open_run": "output", "write_netcdf": "output"}
+_LAZY = {"simulate": "simulation", "open_run": "runfile", "write_netcdf": "runfile"}
 
 
 def __getattr__(name):

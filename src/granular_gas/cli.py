@@ -117,7 +117,7 @@ def _parameters(args):
         )
     }
     if args.restart:
-        from .output import open_run
+        from .runfile import open_run
 
         try:
             ds = open_run(args.restart)
@@ -139,7 +139,7 @@ def _simulate(args):
         print(f"granular-gas: error: {err}", file=sys.stderr)
         return 2
     from .simulation import simulate
-    from .output import write_netcdf
+    from .runfile import write_netcdf
 
     ds = simulate(params=params, progress=not args.quiet)
     try:
