@@ -16,7 +16,8 @@ import signal
 import sys
 
 from .atomic import TargetError, check_target
-from .params import MAX_GRID_POINTS, ParameterError, RunParameters
+from .checks import MAX_GRID_POINTS
+from .params import ParameterError, RunParameters
 
 
 class Terminated(KeyboardInterrupt):
