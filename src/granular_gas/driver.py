@@ -22,7 +22,7 @@ import numpy as np
 from . import observations as O
 from .impl import layout as L
 from .params import RunParameters
-from .result import RunResult
+from .result import STATUS_MESSAGES, RunResult
 from .state import KernelState
 
 # The temperature in internal units is kept in [2**-8, ~1]: renormalising is
@@ -39,18 +39,6 @@ CHUNK_SECONDS = 0.1
 class RunStoppedEarly(UserWarning):
     """A run ended (a collapse, a budget) before some records it was asked for."""
 
-
-STATUS_MESSAGES = {
-    "tau_end": "reached tau_end",
-    "t_end": "reached t_end",
-    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; to go on, regularise it (TC model or a velocity cutoff) or continue past it)",
-    "no_more_collisions": "no collision will ever happen again (grains at rest or all receding)",
-    "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
-    "event_budget": "stopped after max_events events",
-    "wall_time": "stopped at the wall-clock budget wall_time",
-    "non_finite": "stopped: a velocity, gap or event time is not finite (inf or nan; check v_max and the initial state)",
-    "queue_stuck": "stopped: internal error, the event queue found no event although some are pending (please report)",
-}
 
 RECORDS = ("tau", "ln_T", "t", "ln_t", "wall_hits", "zero_time", "tc_elastic", "cutoff_elastic", "R")
 COUNTERS = ("wall_hits", "zero_time", "tc_elastic", "cutoff_elastic")  # recorded as int64

@@ -13,6 +13,19 @@ from typing import Any, Mapping, Optional
 
 import numpy as np
 
+# what each status of a run means (the attribute status_message)
+STATUS_MESSAGES = {
+    "tau_end": "reached tau_end",
+    "t_end": "reached t_end",
+    "collapsed": "stopped at an inelastic collapse (see the collapse_* attributes; to go on, regularise it (TC model or a velocity cutoff) or continue past it)",
+    "no_more_collisions": "no collision will ever happen again (grains at rest or all receding)",
+    "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
+    "event_budget": "stopped after max_events events",
+    "wall_time": "stopped at the wall-clock budget wall_time",
+    "non_finite": "stopped: a velocity, gap or event time is not finite (inf or nan; check v_max and the initial state)",
+    "queue_stuck": "stopped: internal error, the event queue found no event although some are pending (please report)",
+}
+
 
 @dataclasses.dataclass(frozen=True)
 class RunResult:
