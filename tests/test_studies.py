@@ -328,6 +328,40 @@ def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):
     gs.digest.cache_clear()
 
 
+def test_the_engine_digest_covers_every_module_a_run_imports():
+    # a run's file depends on every package module simulate() imports: a module
+    # split out of the run layer must join the engine digest, or editing it
+    # would rerun no simulation
+    import ast
+    import pathlib
+
+    from granular_gas.workflow import ENGINE_FILES
+
+    def imports(path):
+        """Package modules that ``path`` imports relatively (``from .a import b``: a.py or a/b.py)."""
+        package = pathlib.PurePosixPath(path).parent
+        for node in ast.walk(ast.parse((gs.ROOT / path).read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level:
+                base = package
+                for _ in range(node.level - 1):
+                    base = base.parent
+                stem = base / node.module.replace(".", "/") if node.module else base
+                for candidate in [f"{stem}.py"] + [f"{stem}/{a.name}.py" for a in node.names]:
+                    candidate = candidate.removeprefix("./")
+                    if (gs.ROOT / candidate).is_file():
+                        yield candidate
+
+    covered = {p.relative_to(gs.ROOT).as_posix() for pattern in ENGINE_FILES for p in gs.ROOT.glob(pattern)}
+    seen, todo = set(), ["__init__.py", "simulation.py"]
+    while todo:
+        path = todo.pop()
+        if path not in seen:
+            seen.add(path)
+            todo += imports(path)
+    assert {"driver.py", "state.py", "impl/layout.py", "impl/engine.py", "output.py", "runfile.py"} <= seen
+    assert seen <= covered, sorted(seen - covered)
+
+
 def test_seed_streams_are_reproducible_independent_and_shared_by_name():
     from granular_gas.workflow import stream_seed
 

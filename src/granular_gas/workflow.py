@@ -17,9 +17,14 @@ import pathlib
 
 import numpy as np
 
-# the source files a run depends on (for Snakemake's params); each study's
-# steps carry digests of their own sources (granular_gas.studies.digest)
-ENGINE_FILES = ("impl/*.py", "driver.py", "params.py", "output.py", "__init__.py")
+# the source files a run's file depends on (for Snakemake's params): the
+# kernels, the run layer from parameters to the written file, and the
+# slow-collapse judgement recorded in it; each study's steps carry digests of
+# their own sources (granular_gas.studies.digest)
+ENGINE_FILES = (
+    "impl/*.py", "__init__.py", "provenance.py", "checks.py", "params.py", "state.py", "observations.py",
+    "driver.py", "result.py", "output.py", "runfile.py", "atomic.py", "simulation.py", "analysis/collapse.py",
+)
 
 
 @functools.lru_cache(maxsize=None)

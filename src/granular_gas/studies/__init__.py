@@ -25,6 +25,8 @@ import hashlib
 import importlib
 import pathlib
 
+from ..workflow import ENGINE_FILES
+
 # README order
 STUDIES = ("haff", "calibration", "clusters", "velocity", "k_windows", "chaos", "late", "shape", "regularization", "resolution", "stiff", "numerics", "cost")
 
@@ -39,7 +41,7 @@ STEP_SOURCES = {
     "render": ("theory.py", "report.py"),
     "plot": ("plots/*.py", "theory.py"),
 }
-ENGINE_SOURCES = ("impl/", "driver.py", "params.py", "output.py", "__init__.py")
+ENGINE_SOURCES = tuple(pattern.removesuffix("*.py") for pattern in ENGINE_FILES)  # path prefixes
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
