@@ -104,3 +104,14 @@ def test_ring_final_state_restarts():
     np.testing.assert_array_equal(np.sort(v), np.sort(ds.v.values[0]))
     again = gg.simulate(x0=x, v0=v, length=200.0, alpha=0.95, boundary="periodic", tau_end=1, record_tau=[0, 1])
     assert np.isclose(float(again.ln_T[0]), float(ds.attrs["final_ln_T"]), rtol=1e-12)
+
+
+def test_the_run_layer_is_layered():
+    # the driver runs without xarray and pandas (a simulation job can leave
+    # them out); output formats a result and does not import the driver
+    def loaded(module, names):
+        code = f"import sys, {module}; print(*[m in sys.modules for m in {names!r}])"
+        return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+
+    assert loaded("granular_gas.driver", ("xarray", "pandas", "granular_gas.output")) == ["False"] * 3
+    assert loaded("granular_gas.output", ("granular_gas.driver", "granular_gas.simulation")) == ["False"] * 2
