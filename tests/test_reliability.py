@@ -559,3 +559,27 @@ def test_a_corrupt_string_heap_is_refused_before_hdf5_reads_it(run_file, tmp_pat
         with pytest.raises(CorruptFileError, match=r"bad\.nc"):
             gg.open_run(bad)
         assert time.monotonic() - start < 5
+
+
+def test_editing_only_the_layout_recompiles_the_kernels(tmp_path):
+    # numba would reload a cached kernel as long as its own file is unchanged,
+    # with the layout's old indices frozen into it; the cache is keyed on all
+    # of impl/ (impl/jit.py).  A kernel compiled and cached, then H and V
+    # swapped in layout.py alone: the kernel must follow the new layout
+    shutil.copytree(ROOT / "src", tmp_path / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    code = ("import numpy as np; from granular_gas.impl import engine, layout as L;"
+            "rec = np.zeros((3, L.REC_NCOL)); rec[:, L.H] = [1.0, 2.0, 3.0]; out = np.empty(3);"
+            "engine.gaps_at(0.0, rec, np.zeros(L.P_NINT, dtype=np.int64), out); print(out.tolist())")
+    env = dict(os.environ, PYTHONPATH=str(tmp_path / "src"), GRANULAR_GAS_NUMBA_CACHE="1")
+    env.pop("NUMBA_CACHE_DIR", None)
+
+    def gaps():
+        return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout.strip()
+
+    assert gaps() == "[1.0, 2.0, 3.0]"
+    assert list((tmp_path / "src" / "granular_gas" / "impl" / "__pycache__").glob("engine.gaps_at-*.nbc"))  # cached
+    layout = tmp_path / "src" / "granular_gas" / "impl" / "layout.py"
+    text = layout.read_text()
+    assert "\nH = 0 " in text and "\nV = 1 " in text
+    layout.write_text(text.replace("\nH = 0 ", "\nH = 1 ").replace("\nV = 1 ", "\nV = 0 "))
+    assert gaps() == "[1.0, 2.0, 3.0]"
