@@ -190,7 +190,7 @@ def detect_in_run(run, **kw):
 
 def slow_onset(run):
     """(onset tau, onset t) of a run's stalled clock, or (None, None): from the
-    run's attributes where the driver judged it already, else from its record."""
+    run's attributes where simulate() judged it already, else from its record."""
     attrs = run.attrs
     if "slow_collapse_detected" in attrs:
         if int(attrs["slow_collapse_detected"]):
