@@ -231,6 +231,7 @@ class Run:
         st = self.state
         ncoll = st.ncoll
         nwall = int(st.es[L.E_NWALL])
+        exact = float(np.dot(st.v, st.v))
         x_final = v_final = None
         if p.final_state:
             x = O.fold(st.unwrapped_positions(st.gaps()), p.length, st.ring)
@@ -270,10 +271,10 @@ class Run:
             cutoff_elastic_collisions=int(st.es[L.E_NCUT]),
             renormalisations=st.renormalisations,
             queue_rebuilds=int(st.qs[L.Q_REBUILDS]),
-            final_ln_T=st.ln_temperature(float(np.dot(st.v, st.v))),
+            final_ln_T=st.ln_temperature(exact),
             final_t=st.physical_time(),
             final_ln_t=st.ln_time(),
-            energy_ledger_error=st.ledger_error(),
+            energy_ledger_error=st.ledger_error(exact),
             energy_ledger_epoch_error_max=st.ledger_epoch_max,
             energy_sum_drift_max=st.energy_drift_max,
             momentum_drift_max=st.momentum_drift_max if st.ring else None,

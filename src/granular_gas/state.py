@@ -168,11 +168,10 @@ class KernelState:
         self.renormalisations += 1
         return True
 
-    def ledger_error(self):
-        """|1 - (energy now + energy lost) / initial energy| over the whole run."""
+    def ledger_error(self, exact):
+        """|1 - (energy now + energy lost) / initial energy| over the whole run; ``exact``: sum v_int^2 now."""
         if not self.sumv2_0 > 0:
             return 0.0
-        exact = float(np.dot(self.v, self.v))
         final_fraction = math.ldexp(exact / self.sumv2_0, -2 * (self.k - self.k0))
         return abs(1.0 - final_fraction - self.lost_fraction)
 
