@@ -5,38 +5,26 @@
 >>> gg.write_netcdf(ds, "run.nc")
 """
 
-import functools
-import hashlib
-import pathlib
-from importlib.metadata import PackageNotFoundError, version
+import importlib
 
-try:
-    __version__ = version("granular-gas")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
+from .params import ParameterError, RunParameters
+from .provenance import __version__, code_digest
 
-
-@functools.lru_cache(maxsize=None)
-def code_digest():
-    """A hash of the package's own source files.
-
-    The workflow passes it to every rule as a parameter, so a change of the
-    engine (which Snakemake cannot see inside imported modules) reruns what
-    depends on it.
-    """
-    h = hashlib.sha256()
-    root = pathlib.Path(__file__).parent
-    for path in sorted(root.rglob("*.py")):
-        h.update(path.relative_to(root).as_posix().encode())
-        h.update(b"\0")
-        h.update(path.read_bytes())
-        h.update(b"\0")
-    return h.hexdigest()[:16]
+# loaded on first use, so that importing a part of the package (the driver of
+# a simulation job, say) does not import xarray and pandas with it
+_LAZY = {"simulate": "simulation", "open_run": "runfile", "write_netcdf": "runfile"}
 
 
-from .driver import simulate  # noqa: E402
-from .output import open_run, write_netcdf  # noqa: E402
-from .params import ParameterError, RunParameters  # noqa: E402
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
 
 
 def warm_up():
@@ -45,6 +33,8 @@ def warm_up():
     Run it once before starting parallel jobs, so that they only read the
     on-disk cache and never race to write it.
     """
+    from .simulation import simulate
+
     simulate(n=8, length=8.0, alpha=0.9, tau_end=2, record_tau=[0, 1], snapshot_tau=[1], histogram_tau=[1], moments_tau=[1], final_state=True)
     simulate(n=8, length=8.0, alpha=0.9, tau_end=2, boundary="periodic", regularization="tc", t_c=1e-9)
 

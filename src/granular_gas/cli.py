@@ -16,7 +16,8 @@ import signal
 import sys
 
 from .atomic import TargetError, check_target
-from .params import MAX_GRID_POINTS, ParameterError, RunParameters
+from .checks import MAX_GRID_POINTS
+from .params import ParameterError, RunParameters
 
 
 class Terminated(KeyboardInterrupt):
@@ -117,7 +118,7 @@ def _parameters(args):
         )
     }
     if args.restart:
-        from .output import open_run
+        from .runfile import open_run
 
         try:
             ds = open_run(args.restart)
@@ -138,8 +139,8 @@ def _simulate(args):
     except (ParameterError, TargetError) as err:
         print(f"granular-gas: error: {err}", file=sys.stderr)
         return 2
-    from .driver import simulate
-    from .output import write_netcdf
+    from .simulation import simulate
+    from .runfile import write_netcdf
 
     ds = simulate(params=params, progress=not args.quiet)
     try:

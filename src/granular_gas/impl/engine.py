@@ -47,85 +47,19 @@ collision and cannot re-collide by round-off.
 
 import numpy as np
 
-from .jit import jit, jit_inline
 from . import queue as Q
+from .jit import jit
+from .layout import (
+    C_TCOLL, C_ZFIRST, C_ZFIRST_T, C_ZLAST, C_ZRUN, C_ZSTART,
+    E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLL, E_NCUT, E_NMERGE,
+    E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
+    E_T_NOW, E_T_STOP, E_TC,
+    H, P_ALPHA, P_BOUNDARY, P_CHECK_PERIOD, P_COLLAPSE_RUN, P_REG, P_RENORM_BELOW, P_WALL_ALPHA,
+    REG_CUTOFF, REG_TC, RING,
+    ST_BUDGET, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
+    T, TL, V, _ST_QUEUE, _ST_REFILL,
+)
 from .prefetch import prefetch_row
-
-# columns of the slot/grain record ``rec``
-H = 0  # gap of the slot at the later of its grains' last events
-V = 1  # velocity of the grain (internal units)
-TL = 2  # internal time of the grain's last event
-T = 3  # next event time of this slot (inf: none)
-# columns of the per-grain ``cold`` record
-C_TCOLL = 0  # internal time of the last collision (TC model)
-C_ZRUN = 1  # length of the current run of zero-time events
-C_ZSTART = 2  # N when that run began
-C_ZLAST = 3  # internal time of the grain's last zero-time event
-C_ZFIRST = 4  # N at the grain's first zero-time event (-1: none yet)
-C_ZFIRST_T = 5  # internal time of that event
-C_NCOL = 6
-
-# boundary
-WALLS = 0
-RING = 1
-# regularisation
-REG_NONE = 0
-REG_TC = 1  # Luding & McNamara (1998): elastic if either grain collided < t_c ago
-REG_CUTOFF = 2  # Ben-Naim et al. (1999): elastic if |relative velocity| < delta
-
-# float parameters ``pf`` (fixed for a run)
-P_ALPHA = 0
-P_WALL_ALPHA = 1
-P_LENGTH = 2
-P_RENORM_BELOW = 3  # renormalise when the internal temperature falls below this
-P_NFLOAT = 4
-# integer parameters ``pk``
-P_BOUNDARY = 0
-P_REG = 1
-P_COLLAPSE_RUN = 2  # consecutive zero-time events of a grain that also mean collapse
-P_CHECK_PERIOD = 3  # queue occupancy check period (events + buckets)
-P_NINT = 4
-
-# float state ``ef``
-E_T_NOW = 0  # internal clock, relative to the origin
-E_SUMV2 = 1  # sum of v_int**2, kept incrementally
-E_LOSS = 2  # sum of v_int**2 lost in collisions since the last renormalisation
-E_WALL_LOSS = 3  # part of E_LOSS lost at the walls
-E_TC = 4  # t_c in internal time units
-E_DELTA = 5  # delta in internal velocity units
-E_R_ACC = 6  # sum over collisions of g**2 / T_int (collision-averaged <g^2>/T)
-E_COLLAPSE_T = 7  # internal time of the collapse onset (relative to the origin)
-E_ORIGIN_HI = 8  # the clock's origin in internal units: the rounded sum ...
-E_ORIGIN_LO = 9  # ... and its rounding error (a two-double sum)
-E_T_STOP = 10  # stop time (internal, relative to the origin; inf: none), kept here so that chunking cannot change it
-E_NFLOAT = 11
-# integer state ``es``
-E_NCOLL = 0  # grain-grain collisions N (tau = 2N/n)
-E_NWALL = 1  # wall collisions
-E_NZERO = 2  # collisions that took zero (floating-point) time
-E_NTC = 3  # collisions made elastic by the TC model
-E_NCUT = 4  # collisions made elastic by the velocity cutoff
-E_K = 5  # renormalisation exponent: v_int = v * 2**K
-E_COLLAPSED = 6  # 1 once a collapse has been detected
-E_COLLAPSE_N = 7  # N at the collapse onset
-E_COLLAPSE_GRAIN = 8  # the grain whose zero-time run revealed the collapse
-E_R_COUNT = 9  # collisions counted into E_R_ACC
-E_NZERO_AFTER = 10  # zero-time collisions after the collapse onset
-E_SHIFTS = 11  # moves of the clock's origin
-E_NMERGE = 12  # inelastic collisions after which the pair's velocities are equal
-E_NINT = 13
-
-# status codes returned by advance()
-ST_TARGET = 0  # N reached n_target
-ST_BUDGET = 1  # this call's event budget is spent
-ST_TIME = 2  # the next event lies beyond t_stop (the clock is set to t_stop)
-ST_COLLAPSE = 3  # a collapse was just detected (the state is consistent)
-ST_NO_EVENTS = 4  # no event will ever happen again
-ST_RENORM = 5  # the temperature fell below P_RENORM_BELOW: call renormalise()
-ST_NONFINITE = 6  # a velocity, gap or event time is not finite: the run cannot go on
-ST_STUCK = 7  # the queue found no event repeatedly although some are pending (a bug)
-_ST_QUEUE = 8  # internal: the queue needs a compiled call (see queue.service)
-_ST_REFILL = 9  # internal: the queue's spill list is full (see queue.refill)
 
 # The origin moves to "now" at the first year start after the clock has run
 # this many years (of the current width) since the last move.  Then the
@@ -137,14 +71,14 @@ ORIGIN_YEARS = 4.0
 IDLE_SERVICES = 4
 
 
-@jit_inline
+@jit
 def _u(i):
     """An index as unsigned: numba then skips the negative-index wraparound
     (three instructions per array access in the event loop)."""
     return np.uint64(i)
 
 
-@jit_inline
+@jit
 def gap_time(t, h, g):
     """Time at which a gap ``h`` (at time ``t``) closing at speed ``g`` is used up; scalars only.
 
@@ -158,7 +92,7 @@ def gap_time(t, h, g):
     return t + h / g
 
 
-@jit_inline
+@jit
 def _left(s, last):
     """The record of the left end of slot ``s``; its right end is record ``s``.
 
@@ -170,7 +104,7 @@ def _left(s, last):
     return s - 1 if s > 0 else last
 
 
-@jit_inline
+@jit
 def _slot_now(s, t, rec):
     """``(gap, closing speed)`` of slot ``s`` at time ``t`` (for the cold paths)."""
     lg = _left(s, rec.shape[0] - 1)
@@ -322,7 +256,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     t_now = ef[E_T_NOW]
     sumv2 = ef[E_SUMV2]
     loss = ef[E_LOSS]
-    wall_loss = ef[E_WALL_LOSS]
     tc_int = ef[E_TC]
     delta_int = ef[E_DELTA]
     r_acc = ef[E_R_ACC]
@@ -485,7 +418,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             if not elastic:
                 dl = wall_loss_coef * vi * vi
                 loss += dl
-                wall_loss += dl
             sumv2 += nv * nv - vi * vi
             nwall += 1
         else:
@@ -610,7 +542,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     ef[E_T_NOW] = t_now
     ef[E_SUMV2] = sumv2
     ef[E_LOSS] = loss
-    ef[E_WALL_LOSS] = wall_loss
     ef[E_R_ACC] = r_acc
     es[E_NCOLL] = ncoll
     es[E_NWALL] = nwall
@@ -680,9 +611,8 @@ def renormalise(k, rec, cold, qf, ef, es):
     ef[E_DELTA] *= up
     ef[E_SUMV2] *= up * up
     ef[E_LOSS] *= up * up
-    ef[E_WALL_LOSS] *= up * up
     ef[E_COLLAPSE_T] *= down
     ef[E_T_STOP] *= down
-    qf[0] *= down  # QF_WIDTH
-    qf[1] *= up  # QF_INV_WIDTH
+    qf[Q.QF_WIDTH] *= down
+    qf[Q.QF_INV_WIDTH] *= up
     es[E_K] += k
