@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import sys
+import threading
 import time
 import warnings
 
@@ -21,8 +22,9 @@ import numpy as np
 
 from . import observations as O
 from .impl import layout as L
+from .impl.observe import sum_squares
 from .params import RunParameters
-from .result import STATUS_MESSAGES, RunResult
+from .result import STATUS_MESSAGES, RunInterrupted, RunResult, RunStoppedEarly  # noqa: F401 (re-exported)
 from .state import KernelState
 
 # The temperature in internal units is kept in [2**-8, ~1]: renormalising is
@@ -36,8 +38,9 @@ RENORM_BELOW = 2.0**-8
 CHUNK_SECONDS = 0.1
 
 
-class RunStoppedEarly(UserWarning):
-    """A run ended (a collapse, a budget) before some records it was asked for."""
+# Set it to stop every run of this process at its next chunk: for programs that run
+# simulations in threads, which no signal reaches (the workflow sets it on Ctrl-C).
+INTERRUPT = threading.Event()
 
 
 RECORDS = ("tau", "ln_T", "t", "ln_t", "wall_hits", "zero_time", "tc_elastic", "cutoff_elastic", "R")
@@ -208,6 +211,8 @@ class Run:
                 self.status = "non_finite"
             elif status == L.ST_STUCK:
                 self.status = "queue_stuck"
+            if INTERRUPT.is_set():
+                raise RunInterrupted(f"interrupted at tau = {st.tau():.6g} (granular_gas.driver.INTERRUPT is set)")
             now = time.perf_counter()
             if p.wall_time is not None and now - start >= p.wall_time and self.status is None:
                 self.status = "wall_time"
@@ -231,7 +236,7 @@ class Run:
         st = self.state
         ncoll = st.ncoll
         nwall = int(st.es[L.E_NWALL])
-        exact = float(np.dot(st.v, st.v))
+        exact = sum_squares(st.v)
         x_final = v_final = None
         if p.final_state:
             x = O.fold(st.unwrapped_positions(st.gaps()), p.length, st.ring)

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from .impl import engine as E
-from .impl.observe import pair_moments
+from .impl.observe import pair_moments, sum_squares
 
 
 def gaps(t_int, rec, pk):
@@ -68,7 +68,7 @@ def restart_state(x, v, ring):
 
 def scaled_velocities(v):
     """``v / sqrt(T)`` with the exact current temperature (zeros if every grain is at rest)."""
-    t = float(np.dot(v, v)) / v.shape[0]
+    t = sum_squares(v) / v.shape[0]
     if t <= 0:
         return np.zeros(v.shape[0])
     return v / math.sqrt(t)

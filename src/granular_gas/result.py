@@ -13,6 +13,14 @@ from typing import Any, Mapping, Optional
 
 import numpy as np
 
+class RunStoppedEarly(UserWarning):
+    """A run ended (a collapse, a budget) before some records it was asked for."""
+
+
+class RunInterrupted(RuntimeError):
+    """The run was stopped through ``driver.INTERRUPT`` before its end; it has no result."""
+
+
 # what each status of a run means (the attribute status_message)
 STATUS_MESSAGES = {
     "tau_end": "reached tau_end",

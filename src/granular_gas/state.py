@@ -18,6 +18,7 @@ from . import observations as O
 from .impl import engine as E
 from .impl import layout as L
 from .impl import queue as Q
+from .impl.observe import sum_squares
 
 LN2 = math.log(2.0)
 
@@ -127,7 +128,7 @@ class KernelState:
         (not for a state that is or started non-finite); return the exact sum of v^2."""
         if not self.finite_start or not finite:
             return self.ef[L.E_SUMV2]
-        exact = float(np.dot(self.v, self.v))
+        exact = sum_squares(self.v)
         inc = self.ef[L.E_SUMV2]
         loss = self.ef[L.E_LOSS]
         if self.epoch_start > 0:
@@ -158,7 +159,7 @@ class KernelState:
             # by every renormalisation while the thermal speeds are not: remove it
             self.momentum_drift()
             E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.pk)
-            exact = float(np.dot(self.v, self.v))
+            exact = sum_squares(self.v)
             self.ef[L.E_SUMV2] = exact
         k = int(round(-0.5 * math.log2(exact / self.n)))
         E.renormalise(k, self.rec, self.cold, self.qf, self.ef, self.es)

@@ -17,6 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .observe import sum_squares
+
 # -- the slot/grain record ``rec`` (one 32-byte row per slot) -----------------
 H = 0  # gap of the slot at the later of its grains' last events
 V = 1  # velocity of the grain (internal units)
@@ -194,7 +196,7 @@ def allocate(params, x, v, renorm_below):
     es = np.zeros(E_NINT, dtype=np.int64)
     es[E_K] = k0
     with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
-        ef[E_SUMV2] = float(np.dot(rec[:n, V], rec[:n, V]))
+        ef[E_SUMV2] = sum_squares(rec[:n, V])
     ef[E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
     # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
     ef[E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf

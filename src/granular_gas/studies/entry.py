@@ -41,24 +41,25 @@ SERIAL = threading.RLock()
 # steps that run kernels and touch neither netCDF nor matplotlib: no lock while they run
 ENGINE_STEPS = ("warm_up", "stiff_group", "late_sticky")
 ENGINE_STUDIES = ("calibration", "numerics", "resolution")
-# set by Ctrl-C: the simulations running in threads stop at their next chunk (~0.1 s)
-STOP = threading.Event()
 
 
 def install_stop_on_interrupt():
     """Make Ctrl-C (SIGINT) also stop the jobs running in this process's threads.
 
     Snakemake stops scheduling on KeyboardInterrupt but waits for running
-    threads; a thread cannot be interrupted, so it is asked to stop (STOP).
-    Only in the main thread, and only over Python's default handler.
+    threads; a thread cannot be interrupted, so its runs are asked to stop at
+    their next chunk (``driver.INTERRUPT``, ~0.1 s).  Only in the main thread,
+    and only over Python's default handler.
     """
+    from ..driver import INTERRUPT
+
     if threading.current_thread() is not threading.main_thread():
         return
     if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         return
 
     def interrupt(signum, frame):
-        STOP.set()
+        INTERRUPT.set()
         signal.default_int_handler(signum, frame)
 
     signal.signal(signal.SIGINT, interrupt)
