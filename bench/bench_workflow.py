@@ -46,7 +46,7 @@ def run_once(checkout, preset, outdir):
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     with open(os.path.join(outdir, "timings.json")) as fh:
         timings = json.load(fh)
-    engine = timings.get("simulate_engine_seconds", timings.get("simulate_cpu_seconds", float("nan")))
+    engine = timings.get("simulate_engine_cpu_seconds", float("nan"))  # older checkouts: not recorded
     return cpu, wall, engine
 
 

@@ -53,7 +53,7 @@ def three_grain_collisions(alpha, v=(1, 0, -1), left_first=True, limit=100_000):
     return None, (va, vb, vc)
 
 
-def assert_decoded_equal(a, b, ignore_attrs=("history", "wall_time_s", "collisions_per_second")):
+def assert_decoded_equal(a, b, ignore_attrs=("history", "wall_time_s", "cpu_time_s", "collisions_per_second")):
     """Datasets equal in decoded content (netCDF files are not byte-reproducible)."""
     import xarray as xr
 

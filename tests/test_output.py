@@ -29,7 +29,7 @@ def test_every_variable_has_units_and_long_name(run):
 def test_global_attributes_describe_the_run(run):
     a = run.attrs
     for key in ("Conventions", "title", "source", "history", "parameters_hash", "parameters_json", "seed", "status",
-                "collisions", "wall_hits", "wall_time_s", "collisions_per_second", "zero_time_collisions",
+                "collisions", "wall_hits", "wall_time_s", "cpu_time_s", "collisions_per_second", "zero_time_collisions",
                 "tc_elastic_collisions", "cutoff_elastic_collisions", "collapse_detected", "code_digest"):
         assert key in a, key
     params = json.loads(a["parameters_json"])
@@ -80,7 +80,7 @@ def test_cli_writes_the_same_run(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     ref = gg.simulate(n=100, length=100.0, alpha=0.9, tau_end=5, record_tau=[0, 1, 2, 3, 4, 5], seed=4, final_state=True)
-    assert_decoded_equal(gg.open_run(out), ref, ignore_attrs=("history", "wall_time_s", "collisions_per_second", "code_digest"))
+    assert_decoded_equal(gg.open_run(out), ref, ignore_attrs=("history", "wall_time_s", "cpu_time_s", "collisions_per_second", "code_digest"))
     # and restarts from it
     out2 = tmp_path / "restart.nc"
     proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", "simulate", "--restart", str(out), "--length", "100",

@@ -54,7 +54,7 @@ def test_quick_preset_through_slurm_equals_the_local_run(cluster, quick_workflow
     local = sorted((quick_workflow / "out" / "runs").rglob("*.nc"))
     remote = sorted((wd / "out" / "runs").rglob("*.nc"))
     assert [p.relative_to(quick_workflow / "out") for p in local] == [p.relative_to(wd / "out") for p in remote]
-    ignore = ("history", "wall_time_s", "collisions_per_second", "code_digest")
+    ignore = ("history", "wall_time_s", "cpu_time_s", "collisions_per_second", "code_digest")
     for a, b in zip(local, remote):
         assert_decoded_equal(gg.open_run(a), gg.open_run(b), ignore_attrs=ignore)
     for table in ("haff_fits.csv", "k_vs_n.csv", "clusters.csv"):

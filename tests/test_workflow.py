@@ -54,7 +54,7 @@ def test_quick_preset_runs_end_to_end(done):
         text = log.read_text()
         assert text.count("parameters: ") == 1 and text.count(" status ") == 1, (log, text)
     timings = json.loads((done / "out" / "timings.json").read_text())
-    assert timings["simulate_jobs"] == len(runs) and timings["simulate_engine_seconds"] > 0
+    assert timings["simulate_jobs"] == len(runs) and timings["simulate_engine_cpu_seconds"] > 0
 
 
 def test_second_run_does_nothing(done):

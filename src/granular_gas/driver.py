@@ -83,6 +83,7 @@ class Run:
         self.status = None
         self.events = 0
         self.run_seconds = 0.0
+        self.cpu_seconds = 0.0
 
     # -- observations ----------------------------------------------------
     def _observe(self, n_now, wanted):
@@ -162,6 +163,7 @@ class Run:
         points = sorted(plan)
         next_point = 0
         start = time.perf_counter()
+        cpu_start = time.thread_time()  # this thread's CPU: right also when runs share a process
         last_report = start
         chunk = 1 << 16
         max_events = p.max_events if p.max_events is not None else np.iinfo(np.int64).max
@@ -221,6 +223,7 @@ class Run:
                 rate = self.events / max(now - start, 1e-9)
                 print(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}", file=sys.stderr, flush=True)
         self.run_seconds = time.perf_counter() - start
+        self.cpu_seconds = time.thread_time() - cpu_start
         st.close_epoch(finite=self.status != "non_finite")
         if st.ring:
             st.momentum_drift()
@@ -285,6 +288,7 @@ class Run:
             momentum_drift_max=st.momentum_drift_max if st.ring else None,
             com_velocity_removed=st.com_removed,
             wall_time_s=self.run_seconds,
+            cpu_time_s=self.cpu_seconds,
         )
 
 

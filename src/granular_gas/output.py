@@ -122,6 +122,7 @@ def _global_attributes(r):
         "final_t": r.final_t,
         "final_ln_t": r.final_ln_t,
         "wall_time_s": r.wall_time_s,
+        "cpu_time_s": r.cpu_time_s,
         "collisions_per_second": r.collisions_per_second,
         "zero_time_collisions": r.zero_time_collisions,
         "tc_elastic_collisions": r.tc_elastic_collisions,

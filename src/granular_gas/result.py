@@ -95,6 +95,7 @@ class RunResult:
     momentum_drift_max: Optional[float]
     com_velocity_removed: float  # the mean velocity removed from a ring's start
     wall_time_s: float  # wall-clock seconds of the event loop
+    cpu_time_s: float  # CPU seconds of the event loop (of the thread that ran it)
 
     @property
     def events(self):

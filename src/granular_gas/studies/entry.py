@@ -185,13 +185,16 @@ def render(smk):
 
 
 def timings(smk):
-    """Engine seconds of the simulations, from each run's own clock (machine-dependent: not published)."""
+    """Engine CPU and wall seconds of the simulations, from each run's own clocks (machine-dependent: not published)."""
     from ..output import open_run
 
-    seconds = []
-    for path in _files(smk.input):
-        seconds.append(float(open_run(path).attrs["wall_time_s"]))
-    write_json({"simulate_engine_seconds": sum(seconds), "simulate_jobs": len(seconds)}, smk.output[0])
+    cpu = wall = 0.0
+    paths = _files(smk.input)
+    for path in paths:
+        attrs = open_run(path).attrs
+        cpu += float(attrs["cpu_time_s"])
+        wall += float(attrs["wall_time_s"])
+    write_json({"simulate_engine_cpu_seconds": cpu, "simulate_engine_wall_seconds": wall, "simulate_jobs": len(paths)}, smk.output[0])
 
 
 def publish(smk):
