@@ -34,7 +34,7 @@ BUDGET = {"quick": 60.0, "full": 600.0}  # CPU seconds (issue: the workflow's CP
 def run_once(checkout, preset, outdir):
     """One from-scratch run of the workflow in ``checkout``: (cpu seconds, wall seconds, engine seconds)."""
     shutil.rmtree(outdir, ignore_errors=True)
-    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--config", f"outdir={outdir}", "publish=false"]
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--config", f"outdir={outdir}", "publish=False"]
     if preset == "quick":
         cmd[5:5] = ["--configfile", "workflow/presets/quick.yaml"]
     env = dict(os.environ, PYTHONPATH=os.path.join(checkout, "src"))
