@@ -2,6 +2,7 @@ import os
 import pathlib
 import re
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -10,6 +11,13 @@ import pytest
 import yaml
 
 import granular_gas as gg
+
+# A shell without job control starts background commands (`cmd &`) with SIGINT
+# ignored, and children inherit that: the tests that press Ctrl-C on a run or
+# a workflow would then test nothing (Python keeps an ignored SIGINT ignored).
+# Give this process, and so every child it starts, the default disposition.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
