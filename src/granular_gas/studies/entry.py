@@ -38,9 +38,6 @@ log = logging.getLogger("granular_gas")
 
 # held by every step that touches netCDF files or matplotlib (see the module docstring)
 SERIAL = threading.RLock()
-# steps that run kernels and touch neither netCDF nor matplotlib: no lock while they run
-ENGINE_STEPS = ("warm_up", "stiff_group", "late_sticky")
-ENGINE_STUDIES = ("calibration", "numerics", "resolution")
 
 
 def install_stop_on_interrupt():
@@ -226,11 +223,13 @@ STEPS = {f.__name__: f for f in (warm_up, simulate, series, stiff_group, late_st
 
 
 def _serial(smk):
-    """Whether the step must hold SERIAL throughout (see the module docstring)."""
-    step = smk.params.step
-    if step == "simulate" or step in ENGINE_STEPS:
-        return False
-    return not (step == "compute" and smk.params.study in ENGINE_STUDIES)
+    """Whether the step must hold SERIAL throughout (see the module docstring).
+
+    Engine steps are the rules that carry the engine digest (``params.engine``,
+    which also reruns them when the engine changes): they run kernels, touch
+    neither netCDF nor matplotlib except ``simulate``'s write, which locks itself.
+    """
+    return "engine" not in smk.params.keys()
 
 
 def run(smk):
