@@ -8,8 +8,9 @@ Case (the paper's figure 6): n = 1000, L = 10^4, alpha = 0.9, walls, uniform
 start, to tau = 2000, regularised by the TC model (t_c) or the velocity
 cutoff (delta).  Per run:
 
-* zero-time %: collisions that took zero floating-point time (the clock did
-  not advance past a grain's last event), in % of all events;
+* zero-time %: collisions that took zero floating-point time (the clock
+  advanced by at most 2**-52 of itself, zero or one ulp, since a grain's
+  last event), in % of all events;
 * min gap: the smallest non-zero gap of the snapshots at tau = 250, 500, ...,
   2000, in units of L/n (a gap is exactly zero right after its collision);
 * coll/t: events per unit physical time; t/CPU s: physical time reached per

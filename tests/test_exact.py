@@ -84,7 +84,10 @@ def test_collapse_can_be_passed_and_counted():
         x0=np.array([0.0, 1.0, 2.3]) + 100, v0=[1.0, 0.0, -1.0], length=203.0, alpha=0.01, t_end=50.0,
         on_collapse="continue",
     )
-    assert ds.attrs["status"] == "t_end"
+    # the merged cluster keeps the total momentum, exactly 0 here: it comes
+    # to rest and no event is left (with round-off in the momentum it would
+    # drift on until t_end)
+    assert ds.attrs["status"] in ("t_end", "no_more_collisions")
     assert ds.attrs["collapse_detected"] == 1
     assert ds.attrs["collapse_grains"] == 3
     assert ds.attrs["zero_time_after_collapse"] >= 0

@@ -96,16 +96,40 @@ def test_near_the_three_grain_threshold_no_false_collapse():
 def test_figure6_tc_case_has_almost_no_zero_time_collisions(seed):
     # the paper's figure-6 case with the TC model, t_c = 1e-8, to tau = 2000:
     # an engine with absolute positions and clock had 13.8% (seed 1) and
-    # 19.9% (seed 2) zero-time collisions; resolved: 0.002% and 0% (measured
-    # by bench/resolution.py).  The bound is the issue's target
-    run, ds = _run(n=1000, length=1e4, alpha=0.9, tau_end=2000, seed=seed, regularization="tc", t_c=1e-8, snapshot_tau=[2000])
+    # 19.9% (seed 2) zero-time collisions; with gaps and a moving origin
+    # 0.002% and 0%, with double-double velocities in clusters 0 and 0
+    # (measured by bench/resolution.py).  The bound is the issue's target
+    snaps = np.arange(250.0, 2001.0, 250.0)
+    run, ds = _run(n=1000, length=1e4, alpha=0.9, tau_end=2000, seed=seed, regularization="tc", t_c=1e-8, snapshot_tau=snaps)
     assert ds.attrs["status"] == "tau_end"
     assert ds.attrs["zero_time_collisions"] < 1e-3 * ds.attrs["events"]
     assert ds.attrs["tc_elastic_collisions"] > 0
     # the clusters' gaps lie far below ulp(L) = 2e-12: they are resolved
-    g = ds.gap.values[0]
+    # (over all snapshots: a given one may fall between clusters)
+    g = ds.gap.values
     assert g[g > 0].min() < 1e-16 * 1e4
     assert run.state.es[L.E_SHIFTS] > 10  # the clock's origin moved
+
+
+@pytest.mark.parametrize("t_c, main_zero_time", [(1e-10, 1505), (1e-8, 1153)])
+def test_resolution_scene_cluster_moving_as_one_has_no_zero_time_collisions(t_c, main_zero_time):
+    # the resolution scene's figure-6 TC case at its stream's seed index 1
+    # (the workflow's seed): a cluster of ~60 grains moving as one at
+    # v ~ 0.042 cools until its relative speeds are 1..1000 ulps of v.  With
+    # double velocities equal doubles then glue pairs at zero gap (inelastic
+    # merges, and copies in elastic exchanges) that pass every hit on in zero
+    # time: main had main_zero_time of 1e6 events (0.150%, 0.115%), above
+    # the issue's 0.1%.  Tight pairs now collide in double-double: none.  The
+    # bound, 1e-4 of the events, is ten times below main's count and the
+    # target, so the mechanism fails it, while a rare unresolved collision
+    # of a changed trajectory passes
+    from granular_gas.workflow import stream_seed
+
+    seed = stream_seed("resolution", 1000, 0.9, 1)
+    ds = gg.simulate(n=1000, length=1e4, alpha=0.9, boundary="walls", init="uniform", seed=seed, tau_end=2000,
+                     regularization="tc", t_c=t_c)
+    assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
+    assert ds.attrs["zero_time_collisions"] < 1e-4 * ds.attrs["events"] < 0.1 * main_zero_time
 
 
 def test_long_tc_run_reaches_t_end_without_collapse():

@@ -113,7 +113,7 @@ class KernelState:
     def reschedule(self):
         """Schedule every slot's next event from now and rebuild the queue."""
         t = self.ef[L.E_T_NOW]
-        E.schedule_all(t, self.rec, self.pf, self.pk)
+        E.schedule_all(t, self.rec, self.cold, self.pf, self.pk)
         Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
 
     def advance(self, n_target, budget):
@@ -158,7 +158,7 @@ class KernelState:
             # momentum is conserved, so its round-off drift would be scaled up
             # by every renormalisation while the thermal speeds are not: remove it
             self.momentum_drift()
-            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.pk)
+            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.cold, self.pk)
             exact = sum_squares(self.v)
             self.ef[L.E_SUMV2] = exact
         k = int(round(-0.5 * math.log2(exact / self.n)))
@@ -179,7 +179,7 @@ class KernelState:
     # -- positions -------------------------------------------------------
     def gaps(self):
         """Every slot's gap now (see :func:`observations.gaps`)."""
-        return O.gaps(self.ef[L.E_T_NOW], self.rec, self.pk)
+        return O.gaps(self.ef[L.E_T_NOW], self.rec, self.cold, self.pk)
 
     def unwrapped_positions(self, h):
         """Positions in index order from the gaps ``h`` (see :func:`observations.unwrapped_positions`)."""

@@ -16,6 +16,16 @@ or an absolute clock (up to ~10^4 mean free times) cannot resolve them.
   physical time stays exact however often the origin moves).  The origin is
   moved to "now" when a queue year starts (that sweep visits every stored
   time anyway) once the clock has run for ``ORIGIN_YEARS`` years.
+* Velocities are absolute, so inside a cluster moving as one the relative
+  speeds fall to the round-off of the common speed (1e-17 of it, and below):
+  pairs with equal doubles stay glued at zero gap and pass every hit on in
+  zero time.  A *tight* pair (``|v_a - v_b| <= TIGHT |v_a + v_b|``) therefore
+  collides in double-double: grain ``i``'s velocity is ``v + cold[i, C_VL]``
+  while ``v`` still equals ``cold[i, C_VHI]`` (the velocity the low part
+  was set with; any other update of ``v`` lets it lapse, so the common path
+  never touches it), and the closing speeds of the pair and its neighbours
+  include the low parts.  Their difference is then exact to about 2**-100 of
+  the speeds.
 
 One 32-byte record per slot, ``rec[s] = (h, v, tl, t_event)``: ``h`` the gap
 of slot ``s``, ``v`` and ``tl`` the velocity and the time of the last event of
@@ -41,16 +51,19 @@ approaching and already in contact or overlapping collides now (``dt = 0``);
 a receding pair is never scheduled; no time is ever earlier than now.  A
 collision sets its gap to exactly zero.  Inelastic collision updates are
 written as ``c -/+ alpha*g/2`` around the pair's mean ``c``, which rounds
-monotonically, so a pair always recedes (or moves together) after its
+monotonically (in double-double a pair that would not recede is made to
+move as one), so a pair always recedes (or moves together) after its
 collision and cannot re-collide by round-off.
 """
+
+import math
 
 import numpy as np
 
 from . import queue as Q
-from .jit import jit
+from .jit import jit, jit_call
 from .layout import (
-    C_TCOLL, C_ZFIRST, C_ZFIRST_T, C_ZLAST, C_ZRUN, C_ZSTART,
+    C_TCOLL, C_VHI, C_VL, C_ZFIRST, C_ZFIRST_T, C_ZG, C_ZLAST, C_ZRUN, C_ZSTART,
     E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLL, E_NCUT, E_NMERGE,
     E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
     E_T_NOW, E_T_STOP, E_TC,
@@ -69,6 +82,23 @@ from .prefetch import prefetch_row
 ORIGIN_YEARS = 4.0
 # Queue services in a row without an event before advance() gives up.
 IDLE_SERVICES = 4
+# A zero-time run in which the closing speed fell below this fraction of its
+# value at the run's start is a collapse (its pair merges): the double-double
+# velocities would resolve smaller relative speeds still, but a finite
+# cascade does not shrink them by 2**-52 without the clock advancing (the TC
+# model makes a grain's collisions within t_c elastic, the velocity cutoff
+# those below delta).  Measured: 2**-20 already stops an n = 2e5 gas at
+# tau = 31 that neither engine finds collapsing by tau = 40 otherwise.
+COLLAPSE_DECAY = 2.0**-52
+# A collision is unresolved (counted as zero-time) if the clock advanced by at
+# most this fraction of its value since a grain's last event: zero, or about
+# one ulp (at the clock's resolution a collapse's collisions creep on by one
+# ulp each).
+UNRESOLVED = 2.0**-52
+# An inelastic collision with |g| above this fraction of |va + vb| takes the
+# plain double update (its rounding, below ulp(v), is dropped and the low
+# parts are cleared); tighter pairs take the double-double one.
+TIGHT = 2.0**-12
 
 
 @jit
@@ -76,6 +106,94 @@ def _u(i):
     """An index as unsigned: numba then skips the negative-index wraparound
     (three instructions per array access in the event loop)."""
     return np.uint64(i)
+
+
+@jit
+def _two_sum(a, b):
+    """``(s, e)`` with ``s = fl(a + b)`` and ``s + e == a + b`` exactly (Knuth)."""
+    s = a + b
+    bp = s - a
+    return s, (a - (s - bp)) + (b - bp)
+
+
+@jit
+def _dd_add(hi, lo, x):
+    """The double-double ``hi + lo`` plus the double ``x``, normalised; scalars only."""
+    s, e = _two_sum(hi, x)
+    return _two_sum(s, e + lo)
+
+
+@jit
+def _low(vl, vhi, v):
+    """A grain's low part ``vl``, if its velocity is still ``vhi`` (else 0); scalars only."""
+    return vl if vhi == v else 0.0
+
+
+@jit
+def _run_speed(g, zlast_a, tl_a, zg_a, zlast_b, tl_b, zg_b):
+    """The closing speed at the start of the zero-time run that a collision
+    at closing speed ``g`` continues (``g`` if it starts one); scalars only."""
+    zg = g
+    if zlast_a == tl_a:
+        zg = max(zg, zg_a)
+    if zlast_b == tl_b:
+        zg = max(zg, zg_b)
+    return zg
+
+
+@jit
+def _merged_speed(c_hi, c_lo, zg):
+    """The common velocity of a pair merged in a collapse; scalars only.
+
+    The mean ``c_hi + c_lo`` rounded to a grid of spacing about
+    ``zg * 2**-52`` (or to a double, if that is coarser): the grains of a
+    collapsing cluster then reach one and the same velocity in finitely many
+    merges, as on the double grid of an engine without low parts.
+    """
+    big = math.ldexp(1.5, math.frexp(zg)[1])  # its ulp is the grid spacing
+    c = c_hi + c_lo
+    if abs(c) < 0.25 * big:
+        return (c + big) - big
+    return c
+
+
+@jit_call
+def _collide_tight(va, la, vb, lb, g, alpha, merge, zg):
+    """New double-double velocities ``(nva, nla, nvb, nlb)`` of a tight pair.
+
+    ``c -/+ alpha*g/2`` around the pair's mean ``c`` in double-double: the
+    new relative velocity ``-alpha*g`` is resolved to about 2**-100 of the
+    speeds, not to their round-off.  A pair that would not recede (below
+    that resolution, or by round-off) moves as one; with ``merge`` (a
+    collapse) it merges at a velocity on the grid of :func:`_merged_speed`
+    for the run's closing speed ``zg``.
+    """
+    cs, ce = _two_sum(va, vb)
+    c_hi = 0.5 * cs
+    c_lo = 0.5 * (ce + (la + lb))
+    if merge:
+        m = _merged_speed(c_hi, c_lo, zg)
+        return m, 0.0, m, 0.0
+    hh = 0.5 * alpha * g
+    nva, nla = _dd_add(c_hi, c_lo, -hh)
+    nvb, nlb = _dd_add(c_hi, c_lo, hh)
+    if (nva - nvb) + (nla - nlb) >= 0.0:
+        m, ml = _two_sum(c_hi, c_lo)
+        return m, ml, m, ml
+    return nva, nla, nvb, nlb
+
+
+@jit_call
+def _bounce(vi, li, elastic, wall_alpha):
+    """``(v, low part, sum-of-v**2 loss)`` of a grain leaving its wall.
+
+    The rounding of ``-wall_alpha * vi`` is not carried: the grain's speed
+    relative to the wall and to its neighbour is of order ``vi``.
+    """
+    if elastic:
+        return -vi, -li, 0.0
+    nv = -wall_alpha * vi
+    return nv, -wall_alpha * li, (1.0 - wall_alpha * wall_alpha) * vi * vi
 
 
 @jit
@@ -105,28 +223,36 @@ def _left(s, last):
 
 
 @jit
-def _slot_now(s, t, rec):
+def _low_of(i, rec, cold):
+    """The low part of record ``i``'s velocity (0 for the wall record; for the cold paths)."""
+    if i >= cold.shape[0]:
+        return 0.0
+    return _low(cold[i, C_VL], cold[i, C_VHI], rec[i, V])
+
+
+@jit
+def _slot_now(s, t, rec, cold):
     """``(gap, closing speed)`` of slot ``s`` at time ``t`` (for the cold paths)."""
     lg = _left(s, rec.shape[0] - 1)
-    g = rec[lg, V] - rec[s, V]
+    g = (rec[lg, V] - rec[s, V]) + (_low_of(lg, rec, cold) - _low_of(s, rec, cold))
     if g == 0.0:
         return rec[s, H], g  # also on a ring of one grain (its own neighbour)
     return rec[s, H] - g * (t - max(rec[lg, TL], rec[s, TL])), g
 
 
 @jit
-def schedule_all(t, rec, pf, pk):
+def schedule_all(t, rec, cold, pf, pk):
     """Set every slot's next event time seen from ``t`` (the queue is rebuilt after)."""
     for s in range(rec.shape[0]):
-        h, g = _slot_now(s, t, rec)
+        h, g = _slot_now(s, t, rec, cold)
         rec[s, T] = gap_time(t, h, g)
 
 
 @jit
-def gaps_at(t, rec, pk, out):
+def gaps_at(t, rec, cold, pk, out):
     """Every slot's gap at internal time ``t`` into ``out`` (shape: slots)."""
     for s in range(rec.shape[0]):
-        h, g = _slot_now(s, t, rec)
+        h, g = _slot_now(s, t, rec, cold)
         out[s] = h
 
 
@@ -246,7 +372,6 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     alpha = pf[P_ALPHA]
     wall_alpha = pf[P_WALL_ALPHA]
     loss_coef = 0.5 * (1.0 - alpha * alpha)
-    wall_loss_coef = 1.0 - wall_alpha * wall_alpha
     renorm_below = pf[P_RENORM_BELOW] * n
     mask = rows.shape[0] - 1
     last = rec.shape[0] - 1  # the left grain of slot 0: the seam's, or the wall record
@@ -357,6 +482,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             a = 0 if s == 0 else n - 1
             b = a
             vi = rec[_u(a), V]
+            li = _low(cold[_u(a), C_VL], cold[_u(a), C_VHI], vi)
+            g = -vi if s == 0 else vi  # closing speed (for the zero-time record)
             tl_a = rec[_u(a), TL]
             tl_b = tl_a
             n_upd = 2
@@ -364,10 +491,14 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             u1 = 1 if s == 0 else n - 1
             u2 = u1
             lu1 = u1 - 1 if u1 > 0 else last
-            lu2 = lu1
             # the gap on the grain's other side moves on to t with the old
             # velocity; the wall's own gap is used up
-            rec[_u(u1), H] -= (rec[_u(lu1), V] - rec[_u(u1), V]) * (t - max(rec[_u(lu1), TL], rec[_u(u1), TL]))
+            g1 = rec[_u(lu1), V] - rec[_u(u1), V]
+            if lu1 < n:  # a grain, not the wall record
+                g1 += _low(cold[_u(lu1), C_VL], cold[_u(lu1), C_VHI], rec[_u(lu1), V])
+            if u1 < n:
+                g1 -= _low(cold[_u(u1), C_VL], cold[_u(u1), C_VHI], rec[_u(u1), V])
+            rec[_u(u1), H] -= g1 * (t - max(rec[_u(lu1), TL], rec[_u(u1), TL]))
         else:
             if s == 0:
                 a = n - 1  # across the seam
@@ -380,13 +511,18 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             tl_a = rec[_u(a), TL]
             tl_b = rec[_u(b), TL]
             g = va - vb
+            # a tight pair (inside a cluster moving as one): its closing speed
+            # and its neighbours' are those of the double-double velocities;
+            # va - vb is exact and the low parts resolve what the common
+            # speed's round-off would hide.  Elsewhere the low parts are far
+            # below the speeds that matter and are left out (and cleared)
+            tight = abs(g) <= TIGHT * abs(va + vb)
             n_upd = 3
             u1 = a  # the pair (a-1, a)
             u2 = b + 1  # the pair (b, b+1); with walls u2 = n is the wall record
             if ring and u2 == n:
                 u2 = 0
             lu1 = a - 1 if a > 0 else last
-            lu2 = b
             # the outer gaps move on to t with the old velocities (all loads
             # first: the stores may alias them); with two grains on a ring
             # both outer slots are one and the same
@@ -394,8 +530,20 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             t1 = rec[_u(lu1), TL]
             v2 = rec[_u(u2), V]
             t2 = rec[_u(u2), TL]
-            h1 = rec[_u(u1), H] - (v1 - va) * (t - max(t1, tl_a))
-            h2 = rec[_u(u2), H] - (vb - v2) * (t - max(tl_b, t2))
+            g1 = v1 - va
+            g2 = vb - v2
+            la = 0.0
+            lb = 0.0
+            if tight:
+                la = _low(cold[_u(a), C_VL], cold[_u(a), C_VHI], va)
+                lb = _low(cold[_u(b), C_VL], cold[_u(b), C_VHI], vb)
+                l1 = _low(cold[_u(lu1), C_VL], cold[_u(lu1), C_VHI], v1) if lu1 < n else 0.0
+                l2 = _low(cold[_u(u2), C_VL], cold[_u(u2), C_VHI], v2) if u2 < n else 0.0
+                g += la - lb
+                g1 += l1 - la
+                g2 += lb - l2
+            h1 = rec[_u(u1), H] - g1 * (t - max(t1, tl_a))
+            h2 = rec[_u(u2), H] - g2 * (t - max(tl_b, t2))
             rec[_u(u1), H] = h1
             if u2 != u1:
                 rec[_u(u2), H] = h2
@@ -413,13 +561,20 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 if elastic:
                     ncut += 1
             rec[_u(a), TL] = t
-            nv = -vi if elastic else -wall_alpha * vi
+            nv, nl, dl = _bounce(vi, li, elastic, wall_alpha)
             rec[_u(a), V] = nv
-            if not elastic:
-                dl = wall_loss_coef * vi * vi
-                loss += dl
+            cold[_u(a), C_VL] = nl
+            cold[_u(a), C_VHI] = nv
+            loss += dl
             sumv2 += nv * nv - vi * vi
             nwall += 1
+            # the other slot's new closing speed, for its new time
+            gn1 = rec[_u(lu1), V] - rec[_u(u1), V]
+            if lu1 < n:
+                gn1 += _low(cold[_u(lu1), C_VL], cold[_u(lu1), C_VHI], rec[_u(lu1), V])
+            if u1 < n:
+                gn1 -= _low(cold[_u(u1), C_VL], cold[_u(u1), C_VHI], rec[_u(u1), V])
+            gn2 = gn1
         else:
             rec[_u(a), TL] = t
             rec[_u(b), TL] = t
@@ -434,28 +589,131 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 elastic = g < delta_int
                 if elastic:
                     ncut += 1
-            if elastic or alpha == 1.0:
+            elastic = elastic or alpha == 1.0
+            if elastic:
                 # equal masses exchange velocities: exact, no round-off
                 rec[_u(a), V] = vb
                 rec[_u(b), V] = va
+                if tight:  # the low parts go with them (else they lapse)
+                    cold[_u(a), C_VL] = lb
+                    cold[_u(a), C_VHI] = vb
+                    cold[_u(b), C_VL] = la
+                    cold[_u(b), C_VHI] = va
             else:
-                c = 0.5 * (va + vb)
-                hh = 0.5 * alpha * g
-                nva = c - hh
-                nvb = c + hh
+                # c -/+ alpha*g/2 around the pair's mean c: for a tight pair
+                # (a cluster moving as one) in double-double; otherwise in
+                # double, where c -/+ hh rounds monotonically (the pair
+                # recedes) and the rounding, far below alpha*g, is dropped
+                if tight:
+                    nva, nla, nvb, nlb = _collide_tight(va, la, vb, lb, g, alpha, False, g)
+                    # the relative speed fell below the resolution of the
+                    # pair's double velocities (the low parts may still tell
+                    # them apart): the sign of a collapse (a pair that is not
+                    # tight recedes at far more than that)
+                    merged = nva == nvb
+                    if merged:
+                        es[E_NMERGE] += 1
+                    cold[_u(a), C_VL] = nla
+                    cold[_u(a), C_VHI] = nva
+                    cold[_u(b), C_VL] = nlb
+                    cold[_u(b), C_VHI] = nvb
+                else:
+                    # the grains' low parts lapse with the new velocities
+                    c = 0.5 * (va + vb)
+                    hh = 0.5 * alpha * g
+                    nva = c - hh
+                    nvb = c + hh
                 rec[_u(a), V] = nva
                 rec[_u(b), V] = nvb
-                # the relative speed fell below the resolution of the pair's
-                # velocities: in floating point the two grains now move as one
-                merged = nva == nvb
-                if merged:
-                    es[E_NMERGE] += 1
                 sumv2 += (nva * nva + nvb * nvb) - (va * va + vb * vb)
                 loss += loss_coef * g * g
             r_acc += g * g * n / sumv2
             r_count += 1
             ncoll += 1
+            # the outer slots' new closing speeds, for their new times (with
+            # two grains on a ring the outer slot is the pair itself)
+            nva = rec[_u(a), V]
+            nvb = rec[_u(b), V]
+            gn1 = (nvb if lu1 == b else v1) - nva
+            gn2 = nvb - (nva if u2 == a else v2)
+            if tight:
+                nla = _low(cold[_u(a), C_VL], cold[_u(a), C_VHI], nva)
+                nlb = _low(cold[_u(b), C_VL], cold[_u(b), C_VHI], nvb)
+                gn1 += (nlb if lu1 == b else l1) - nla
+                gn2 += nlb - (nla if u2 == a else l2)
 
+        stop = False
+        # -- inelastic collapse (infinitely many collisions in finite time)
+        # shows up in floating point as grains that collide without the clock
+        # advancing while their relative speeds shrink without end.  A
+        # zero-time collision is a collapse if its pair merges (its
+        # velocities become equal doubles; or its run's closing speed shrank
+        # by COLLAPSE_DECAY, and the pair was merged for that) or if the run
+        # is ``zmax`` long.  A merge after a flight is not a collapse.  The
+        # onset is where the zero-time run of the detecting grains began.
+        if t - max(tl_a, tl_b) <= UNRESOLVED * t:
+            # a zero-time collision: the clock advanced by at most about one
+            # ulp since a grain's last event (a step of one ulp is not
+            # resolved either: at the clock's resolution the collisions of a
+            # collapse may creep on by one ulp each)
+            nzero += 1
+            if collapsed:
+                nzero_after += 1
+            zg = _run_speed(g, cold[_u(a), C_ZLAST], tl_a, cold[_u(a), C_ZG], cold[_u(b), C_ZLAST], tl_b, cold[_u(b), C_ZG])
+            if g < COLLAPSE_DECAY * zg and not elastic:
+                # the run's closing speed shrank by COLLAPSE_DECAY: the pair
+                # (or the grain and its wall) merges, as the exact dynamics
+                # does at the collapse time; the collision is done again so
+                if not merged:
+                    es[E_NMERGE] += 1
+                merged = True
+                if n_upd == 2:
+                    rec[_u(a), V] = 0.0
+                    cold[_u(a), C_VL] = 0.0
+                    cold[_u(a), C_VHI] = 0.0
+                    loss += nv * nv
+                    sumv2 -= nv * nv
+                else:
+                    m = _collide_tight(va, la, vb, lb, g, alpha, True, zg)[0]
+                    rec[_u(a), V] = m
+                    rec[_u(b), V] = m
+                    cold[_u(a), C_VL] = 0.0
+                    cold[_u(a), C_VHI] = m
+                    cold[_u(b), C_VL] = 0.0
+                    cold[_u(b), C_VHI] = m
+                    loss += (0.5 - loss_coef) * g * g
+                    sumv2 += 2.0 * m * m - (nva * nva + nvb * nvb)
+            run_a = 0.0
+            start = float(ncoll)
+            if cold[_u(a), C_ZLAST] == tl_a:
+                run_a = cold[_u(a), C_ZRUN]
+                start = min(start, cold[_u(a), C_ZSTART])
+            run_b = 0.0
+            if cold[_u(b), C_ZLAST] == tl_b:
+                run_b = cold[_u(b), C_ZRUN]
+                start = min(start, cold[_u(b), C_ZSTART])
+            z = max(run_a, run_b) + 1.0
+            cold[_u(a), C_ZRUN] = z
+            cold[_u(a), C_ZSTART] = start
+            cold[_u(a), C_ZLAST] = t
+            cold[_u(a), C_ZG] = zg
+            cold[_u(b), C_ZRUN] = z
+            cold[_u(b), C_ZSTART] = start
+            cold[_u(b), C_ZLAST] = t
+            cold[_u(b), C_ZG] = zg
+            if cold[_u(a), C_ZFIRST] < 0.0:
+                cold[_u(a), C_ZFIRST] = float(ncoll)
+                cold[_u(a), C_ZFIRST_T] = t
+            if cold[_u(b), C_ZFIRST] < 0.0:
+                cold[_u(b), C_ZFIRST] = float(ncoll)
+                cold[_u(b), C_ZFIRST_T] = t
+            if (merged or z >= zmax) and not collapsed:
+                collapsed = 1
+                es[E_COLLAPSE_N] = np.int64(start)
+                es[E_COLLAPSE_GRAIN] = a
+                ef[E_COLLAPSE_T] = t
+                status = ST_COLLAPSE
+                stop = True  # after the reschedule
         # -- reschedule: the event's own slot has no event now (the grains
         # recede), its neighbouring slots get new times
         full = False
@@ -465,9 +723,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 tn = np.inf
             else:
                 u = u1 if k == 1 else u2
-                lu = lu1 if k == 1 else lu2
                 # one of the slot's grains was just updated: its gap is at t
-                tn = gap_time(t, rec[_u(u), H], rec[_u(lu), V] - rec[_u(u), V])
+                tn = gap_time(t, rec[_u(u), H], gn1 if k == 1 else gn2)
             old = rec[_u(u), T]
             if tn == old:
                 continue
@@ -496,45 +753,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             else:
                 full = True  # only stale or duplicate entries fill it: refill
 
-        # -- inelastic collapse (infinitely many collisions in finite time)
-        # shows up in floating point as grains that collide without the clock
-        # advancing until their velocities merge (or without end).  A merge
-        # after a flight is not a collapse: only a relative speed below the
-        # resolution of the velocities.  The onset is where the zero-time run
-        # of the detecting grains began.
-        if t <= tl_a or t <= tl_b:
-            nzero += 1
-            if collapsed:
-                nzero_after += 1
-            run_a = 0.0
-            start = float(ncoll)
-            if cold[_u(a), C_ZLAST] == tl_a:
-                run_a = cold[_u(a), C_ZRUN]
-                start = min(start, cold[_u(a), C_ZSTART])
-            run_b = 0.0
-            if cold[_u(b), C_ZLAST] == tl_b:
-                run_b = cold[_u(b), C_ZRUN]
-                start = min(start, cold[_u(b), C_ZSTART])
-            z = max(run_a, run_b) + 1.0
-            cold[_u(a), C_ZRUN] = z
-            cold[_u(a), C_ZSTART] = start
-            cold[_u(a), C_ZLAST] = t
-            cold[_u(b), C_ZRUN] = z
-            cold[_u(b), C_ZSTART] = start
-            cold[_u(b), C_ZLAST] = t
-            if cold[_u(a), C_ZFIRST] < 0.0:
-                cold[_u(a), C_ZFIRST] = float(ncoll)
-                cold[_u(a), C_ZFIRST_T] = t
-            if cold[_u(b), C_ZFIRST] < 0.0:
-                cold[_u(b), C_ZFIRST] = float(ncoll)
-                cold[_u(b), C_ZFIRST_T] = t
-            if (merged or z >= zmax) and not collapsed:
-                collapsed = 1
-                es[E_COLLAPSE_N] = np.int64(start)
-                es[E_COLLAPSE_GRAIN] = a
-                ef[E_COLLAPSE_T] = t
-                status = ST_COLLAPSE
-                break
+        if stop:
+            break
         if full:
             status = _ST_REFILL
             break
@@ -562,13 +782,14 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
 
 
 @jit
-def shift_velocities(u, t, rec, pk):
+def shift_velocities(u, t, rec, cold, pk):
     """Subtract ``u`` from every velocity, keeping every gap at time ``t``.
 
     Closing speeds do not change in exact arithmetic; their round-off
     change is taken out of the gaps, which stay anchored at their last
     update, so the last-event times (and with them the zero-time
-    bookkeeping) stay as they are.
+    bookkeeping) stay as they are.  A velocity with a low part is shifted
+    in double-double (the low part stays valid); one without keeps none.
     """
     ring = pk[P_BOUNDARY] == RING
     n = rec.shape[0] if ring else rec.shape[0] - 1
@@ -577,13 +798,22 @@ def shift_velocities(u, t, rec, pk):
         lg = _left(s, last)
         vl = rec[lg, V]
         vr = rec[s, V]
-        vl2 = vl - u if lg < n else vl  # the wall record does not move
-        vr2 = vr - u if s < n else vr
-        dg = (vl2 - vr2) - (vl - vr)
+        ll = _low_of(lg, rec, cold)
+        lr = _low_of(s, rec, cold)
+        vl2, ll2 = (_dd_add(vl, ll, -u) if ll != 0.0 else (vl - u, 0.0)) if lg < n else (vl, ll)  # the wall record does not move
+        vr2, lr2 = (_dd_add(vr, lr, -u) if lr != 0.0 else (vr - u, 0.0)) if s < n else (vr, lr)
+        dg = ((vl2 - vr2) + (ll2 - lr2)) - ((vl - vr) + (ll - lr))
         if dg != 0.0:
             rec[s, H] += dg * (t - max(rec[lg, TL], rec[s, TL]))
     for i in range(n):
-        rec[i, V] = rec[i, V] - u
+        li = _low_of(i, rec, cold)
+        if li != 0.0:
+            nv, nl = _dd_add(rec[i, V], li, -u)
+            rec[i, V] = nv
+            cold[i, C_VL] = nl
+            cold[i, C_VHI] = nv
+        else:
+            rec[i, V] = rec[i, V] - u
 
 
 @jit
@@ -604,6 +834,9 @@ def renormalise(k, rec, cold, qf, ef, es):
         cold[i, C_TCOLL] *= down
         cold[i, C_ZLAST] *= down
         cold[i, C_ZFIRST_T] *= down
+        cold[i, C_ZG] *= up
+        cold[i, C_VL] *= up  # exact: the low parts stay tied to their V
+        cold[i, C_VHI] *= up
     ef[E_T_NOW] *= down
     ef[E_ORIGIN_HI] *= down
     ef[E_ORIGIN_LO] *= down

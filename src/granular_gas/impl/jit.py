@@ -59,3 +59,16 @@ def jit(func):
     if CACHE and not numba.config.DISABLE_JIT:
         kernel._cache = _SourcesCache(kernel.py_func)  # what njit(cache=True) sets up, with the key above
     return kernel
+
+
+def jit_call(func):
+    """Compile a rarely taken branch of the event loop as a real call.
+
+    Scalars in and out, so there is no reference counting to pay; kept out
+    of the loop (``inline="never"``), it leaves the common path's code and
+    registers alone.
+    """
+    kernel = numba.njit(inline="never", **_OPTIONS)(func)
+    if CACHE and not numba.config.DISABLE_JIT:
+        kernel._cache = _SourcesCache(kernel.py_func)
+    return kernel

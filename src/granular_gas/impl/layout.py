@@ -32,7 +32,10 @@ C_ZSTART = 2  # N when that run began
 C_ZLAST = 3  # internal time of the grain's last zero-time event
 C_ZFIRST = 4  # N at the grain's first zero-time event (-1: none yet)
 C_ZFIRST_T = 5  # internal time of that event
-C_NCOL = 6
+C_ZG = 6  # closing speed (internal units) at the start of the current zero-time run
+C_VL = 7  # low part of the grain's velocity: it is V + VL (a double-double) ...
+C_VHI = 8  # ... while V still equals this, the V it was set with (else VL is 0)
+C_NCOL = 9
 
 # boundary
 WALLS = 0
@@ -71,7 +74,7 @@ E_NFLOAT = 10
 # -- integer state ``es`` ---------------------------------------------------------------
 E_NCOLL = 0  # grain-grain collisions N (tau = 2N/n)
 E_NWALL = 1  # wall collisions
-E_NZERO = 2  # collisions that took zero (floating-point) time
+E_NZERO = 2  # collisions that took zero (floating-point) time: the clock advanced by <= UNRESOLVED of itself
 E_NTC = 3  # collisions made elastic by the TC model
 E_NCUT = 4  # collisions made elastic by the velocity cutoff
 E_K = 5  # renormalisation exponent: v_int = v * 2**K
