@@ -53,7 +53,7 @@ def describe(result):
         data_vars["t"] = _var("tau", rec["t"], "physical time since the start (inf beyond 1.8e308: use ln_t)")
         data_vars["ln_t"] = _var("tau", rec["ln_t"], "natural log of the physical time (exact at any magnitude; -inf at t = 0)")
         data_vars["wall_hits"] = _var("tau", rec["wall_hits"], "wall collisions so far")
-        data_vars["zero_time_collisions"] = _var("tau", rec["zero_time"], "events so far that took zero floating-point time")
+        data_vars["zero_time_collisions"] = _var("tau", rec["zero_time"], "events so far that took zero floating-point time (the clock moved by at most one ulp)")
         data_vars["tc_elastic_collisions"] = _var("tau", rec["tc_elastic"], "collisions so far made elastic by the TC model")
         data_vars["cutoff_elastic_collisions"] = _var("tau", rec["cutoff_elastic"], "collisions so far made elastic by the velocity cutoff")
         data_vars["R"] = _var(
