@@ -54,6 +54,20 @@ def test_statuses_have_messages():
         assert status in STATUS_MESSAGES
 
 
+def test_paper_figure6_case_stalling_without_an_engine_collapse_is_judged_by_its_clock():
+    # seed 1 of the same case: with double-double velocities in tight pairs
+    # the engine's own criterion (merged velocities, a closing speed shrunk
+    # by 2**-52, a long zero-time run) is not met by tau = 3000 (nor by
+    # 2e4, measured), while the cluster takes nearly every collision and the
+    # clock stalls from tau ~ 50 (t ~ 4000): the run's clock judgement says so
+    ds = gg.simulate(n=1000, length=1e4, alpha=0.9, tau_end=3000, seed=1, record_tau=np.arange(10.0, 3001.0, 10.0))
+    assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
+    assert ds.attrs["slow_collapse_detected"] == 1
+    assert 20 < ds.attrs["slow_collapse_tau"] < 100
+    t = ds.t.values
+    assert t[-1] - t[20] < 0.05 * t[20]  # from tau = 210 on the clock hardly moves
+
+
 def test_paper_figure6_case_collapses_without_regularisation():
     # n = 1000, L = 10^4, alpha = 0.9, seed 0: a cluster of about 50 grains
     # (McNamara & Young: about 37 suffice at alpha = 0.9) forms at t ~ 2107,
