@@ -569,7 +569,8 @@ def test_editing_only_the_layout_recompiles_the_kernels(tmp_path):
     shutil.copytree(ROOT / "src", tmp_path / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
     code = ("import numpy as np; from granular_gas.impl import engine, layout as L;"
             "rec = np.zeros((3, L.REC_NCOL)); rec[:, L.H] = [1.0, 2.0, 3.0]; out = np.empty(3);"
-            "engine.gaps_at(0.0, rec, np.zeros((2, L.C_NCOL)), np.zeros(L.P_NINT, dtype=np.int64), out); print(out.tolist())")
+            "engine.gaps_at(0.0, rec, np.zeros(2, dtype=np.int32), np.zeros((1, L.C_NCOL)), np.zeros(L.P_NINT, dtype=np.int64), out);"
+            " print(out.tolist())")
     env = dict(os.environ, PYTHONPATH=str(tmp_path / "src"), GRANULAR_GAS_NUMBA_CACHE="1")
     env.pop("NUMBA_CACHE_DIR", None)
 

@@ -122,12 +122,13 @@ class Run:
         grain = int(st.es[L.E_COLLAPSE_GRAIN])
         h = st.gaps()
         lo, hi, where = O.collapse_cluster(h, st.unwrapped_positions(h), grain, self.n, self.p.length)
-        first = st.cold[lo : hi + 1, L.C_ZFIRST]
+        rows = st.xref[lo : hi + 1]  # row 0 (no zero-time event yet) says -1
+        first = st.cold[rows, L.C_ZFIRST]
         seen = first >= 0
         if seen.any():
             k = int(np.argmin(np.where(seen, first, np.inf)))
             onset_n = int(first[k])
-            onset_t = st.cold[lo + k, L.C_ZFIRST_T]
+            onset_t = st.cold[rows[k], L.C_ZFIRST_T]
         else:
             onset_n = int(st.es[L.E_COLLAPSE_N])
             onset_t = st.ef[L.E_COLLAPSE_T]

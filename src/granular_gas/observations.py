@@ -16,14 +16,14 @@ from .impl import engine as E
 from .impl.observe import pair_moments, sum_squares
 
 
-def gaps(t_int, rec, cold, pk):
+def gaps(t_int, rec, xref, cold, pk):
     """Every slot's gap at internal time ``t_int`` (slot 0: the left wall or the seam), >= 0.
 
     Round-off can leave a gap a few ulps below zero; clipping restores the
     order the dynamics guarantees.
     """
     out = np.empty(rec.shape[0])
-    E.gaps_at(t_int, rec, cold, pk, out)
+    E.gaps_at(t_int, rec, xref, cold, pk, out)
     return np.maximum(out, 0.0)
 
 

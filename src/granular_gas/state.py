@@ -50,13 +50,15 @@ class KernelState:
         self.n = params.n
         self.ring = params.boundary == "periodic"
         x, v, self.com_removed = initial_state(params)
-        (self.rec, self.cold, self.rows, self.spill, self.qs, self.qf,
-         self.ef, self.es, self.pf, self.pk) = L.allocate(params, x, v, renorm_below)
-        self.k0 = int(self.es[L.E_K])
-        sumv2 = float(self.ef[L.E_SUMV2])
         # on a ring positions are anchored at the centre of mass, fixed in its frame
         self.x_cm = float(np.mean(x)) if self.ring else None
         self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
+        rec, k0 = L.slot_records(params, x, v)
+        del x, v  # before the other arrays: the peak memory is the run's own
+        (self.rec, self.tcoll, self.xref, self.cold, self.rows, self.spill, self.qs, self.qf,
+         self.ef, self.es, self.pf, self.pk) = L.allocate(params, rec, k0, renorm_below)
+        self.k0 = int(self.es[L.E_K])
+        sumv2 = float(self.ef[L.E_SUMV2])
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
         self.epoch_start = sumv2
         self.lost_fraction = 0.0  # energy lost so far, in units of the initial energy
@@ -113,15 +115,26 @@ class KernelState:
     def reschedule(self):
         """Schedule every slot's next event from now and rebuild the queue."""
         t = self.ef[L.E_T_NOW]
-        E.schedule_all(t, self.rec, self.cold, self.pf, self.pk)
+        E.schedule_all(t, self.rec, self.xref, self.cold, self.pf, self.pk)
         Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
 
     def advance(self, n_target, budget):
-        """Run the kernel (see :func:`impl.engine.advance`); return its status code."""
-        return E.advance(
-            self.rec, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es, self.pf, self.pk,
-            n_target, budget,
-        )
+        """Run the kernel (see :func:`impl.engine.advance`); return its status code.
+
+        The sparse cold record is grown here whenever the kernel asks for it.
+        """
+        while True:
+            before = int(self.es[L.E_NCOLL] + self.es[L.E_NWALL])
+            status = E.advance(
+                self.rec, self.tcoll, self.xref, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es,
+                self.pf, self.pk, n_target, budget,
+            )
+            if status != L.ST_COLD_FULL:
+                return status
+            self.cold = L.grow_cold(self.cold, self.n)
+            budget -= int(self.es[L.E_NCOLL] + self.es[L.E_NWALL]) - before
+            if budget <= 0:
+                return L.ST_BUDGET
 
     def close_epoch(self, finite=True):
         """Check the energy ledger of the epoch since the last renormalisation
@@ -158,11 +171,11 @@ class KernelState:
             # momentum is conserved, so its round-off drift would be scaled up
             # by every renormalisation while the thermal speeds are not: remove it
             self.momentum_drift()
-            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.cold, self.pk)
+            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
             exact = sum_squares(self.v)
             self.ef[L.E_SUMV2] = exact
         k = int(round(-0.5 * math.log2(exact / self.n)))
-        E.renormalise(k, self.rec, self.cold, self.qf, self.ef, self.es)
+        E.renormalise(k, self.rec, self.tcoll, self.cold, self.qf, self.ef, self.es)
         if self.ring:
             self.reschedule()
         self.epoch_start = self.ef[L.E_SUMV2]
@@ -179,7 +192,7 @@ class KernelState:
     # -- positions -------------------------------------------------------
     def gaps(self):
         """Every slot's gap now (see :func:`observations.gaps`)."""
-        return O.gaps(self.ef[L.E_T_NOW], self.rec, self.cold, self.pk)
+        return O.gaps(self.ef[L.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
 
     def unwrapped_positions(self, h):
         """Positions in index order from the gaps ``h`` (see :func:`observations.unwrapped_positions`)."""

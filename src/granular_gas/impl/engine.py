@@ -20,8 +20,8 @@ or an absolute clock (up to ~10^4 mean free times) cannot resolve them.
   speeds fall to the round-off of the common speed (1e-17 of it, and below):
   pairs with equal doubles stay glued at zero gap and pass every hit on in
   zero time.  A *tight* pair (``|v_a - v_b| <= TIGHT |v_a + v_b|``) therefore
-  collides in double-double: grain ``i``'s velocity is ``v + cold[i, C_VL]``
-  while ``v`` still equals ``cold[i, C_VHI]`` (the velocity the low part
+  collides in double-double: grain ``i``'s velocity is ``v + cold[r, C_VL]``
+  (``r = xref[i]``) while ``v`` still equals ``cold[r, C_VHI]`` (the velocity the low part
   was set with; any other update of ``v`` lets it lapse, so the common path
   never touches it), and the closing speeds of the pair and its neighbours
   include the low parts.  Their difference is then exact to about 2**-100 of
@@ -33,8 +33,13 @@ grain ``s`` (in the right wall's slot ``v = 0``, ``tl = -inf``: a resting wall
 that also serves as the left wall's record), ``t_event`` the next event
 time of slot ``s`` (``inf``: none).  An event reads and writes the records of
 the two grains and their outer neighbours, in one or two cache lines.  The
-rarely used per-grain data (last collision time for the TC model, zero-time
-bookkeeping) live in ``cold``.  Velocities are kept near unit temperature by
+last collision time of the TC model is ``tcoll[i]`` (an empty array without
+it).  The rarely used per-grain data (zero-time bookkeeping, low parts of
+velocities) live in ``cold``, a sparse record: grain ``i`` owns row
+``xref[i]`` once it needs one (row 0, never written, holds the defaults
+every grain starts with), so a run costs 4 bytes per grain for it, not 64.
+The event loop stops with ``ST_COLD_FULL`` before an event could need a row
+beyond ``cold``'s capacity; the caller grows it (see ``layout.grow_cold``).  Velocities are kept near unit temperature by
 renormalisation with an exact power of two, ``v_int = v * 2**K``, and the
 clock with it, ``t_int = t * 2**-K`` (see :func:`renormalise`); gaps are
 physical lengths.  Because scaling by a power of two is exact in IEEE
@@ -63,13 +68,13 @@ import numpy as np
 from . import queue as Q
 from .jit import jit, jit_call
 from .layout import (
-    C_TCOLL, C_VHI, C_VL, C_ZFIRST, C_ZFIRST_T, C_ZG, C_ZLAST, C_ZRUN, C_ZSTART,
-    E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLL, E_NCUT, E_NMERGE,
+    C_VHI, C_VL, C_ZFIRST, C_ZFIRST_T, C_ZG, C_ZLAST, C_ZRUN, C_ZSTART,
+    E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLD, E_NCOLL, E_NCUT, E_NMERGE,
     E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
     E_T_NOW, E_T_STOP, E_TC,
     H, P_ALPHA, P_BOUNDARY, P_CHECK_PERIOD, P_COLLAPSE_RUN, P_REG, P_RENORM_BELOW, P_WALL_ALPHA,
     REG_CUTOFF, REG_TC, RING,
-    ST_BUDGET, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
+    ST_BUDGET, ST_COLD_FULL, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
     T, TL, V, _ST_QUEUE, _ST_REFILL,
 )
 from .prefetch import prefetch_row
@@ -223,48 +228,80 @@ def _left(s, last):
 
 
 @jit
-def _low_of(i, rec, cold):
-    """The low part of record ``i``'s velocity (0 for the wall record; for the cold paths)."""
-    if i >= cold.shape[0]:
-        return 0.0
-    return _low(cold[i, C_VL], cold[i, C_VHI], rec[i, V])
+def _low_at(i, v, xref, cold):
+    """The low part of grain ``i``'s velocity ``v`` (its ``rec`` value)."""
+    r = xref[i]
+    return _low(cold[r, C_VL], cold[r, C_VHI], v)
 
 
 @jit
-def _slot_now(s, t, rec, cold):
+def _row(i, ncold, xref):
+    """Grain ``i``'s row of ``cold``, given the next free one if it has none: ``(row, ncold)``."""
+    r = xref[i]
+    if r == 0:
+        r = ncold
+        xref[i] = r
+        ncold += 1
+    return r, ncold
+
+
+@jit
+def _set_low(i, vl, vhi, ncold, xref, cold):
+    """Give grain ``i`` the low part ``vl``, valid while its velocity is ``vhi``;
+    returns ``ncold``.  A zero low part needs no row of its own."""
+    r = xref[i]
+    if r == 0:
+        if vl == 0.0:
+            return ncold
+        r, ncold = _row(i, ncold, xref)
+    cold[r, C_VL] = vl
+    cold[r, C_VHI] = vhi
+    return ncold
+
+
+@jit
+def _low_of(i, rec, xref, cold):
+    """The low part of record ``i``'s velocity (0 for the wall record; for the cold paths)."""
+    if i >= xref.shape[0]:
+        return 0.0
+    return _low_at(i, rec[i, V], xref, cold)
+
+
+@jit
+def _slot_now(s, t, rec, xref, cold):
     """``(gap, closing speed)`` of slot ``s`` at time ``t`` (for the cold paths)."""
     lg = _left(s, rec.shape[0] - 1)
-    g = (rec[lg, V] - rec[s, V]) + (_low_of(lg, rec, cold) - _low_of(s, rec, cold))
+    g = (rec[lg, V] - rec[s, V]) + (_low_of(lg, rec, xref, cold) - _low_of(s, rec, xref, cold))
     if g == 0.0:
         return rec[s, H], g  # also on a ring of one grain (its own neighbour)
     return rec[s, H] - g * (t - max(rec[lg, TL], rec[s, TL])), g
 
 
 @jit
-def schedule_all(t, rec, cold, pf, pk):
+def schedule_all(t, rec, xref, cold, pf, pk):
     """Set every slot's next event time seen from ``t`` (the queue is rebuilt after)."""
     for s in range(rec.shape[0]):
-        h, g = _slot_now(s, t, rec, cold)
+        h, g = _slot_now(s, t, rec, xref, cold)
         rec[s, T] = gap_time(t, h, g)
 
 
 @jit
-def gaps_at(t, rec, cold, pk, out):
+def gaps_at(t, rec, xref, cold, pk, out):
     """Every slot's gap at internal time ``t`` into ``out`` (shape: slots)."""
     for s in range(rec.shape[0]):
-        h, g = _slot_now(s, t, rec, cold)
+        h, g = _slot_now(s, t, rec, xref, cold)
         out[s] = h
 
 
 @jit
-def shift_origin(rec, cold, ef, es, shift_tc):
+def shift_origin(rec, tcoll, cold, ef, es):
     """Move the clock's origin to now: subtract ``t_now`` from every stored time; O(n).
 
     Returns the shift.  The gaps do not depend on the clock.  A time in
     ``[t_now/2, 2 t_now]`` (this year's events and last events) moves
     exactly; older and later ones are rounded to the new, finer grid.  The
-    TC times are moved only with the TC model (``shift_tc``), the zero-time
-    records only once a zero-time event has happened.
+    TC times are moved only with the TC model (``tcoll`` is empty without
+    it), the zero-time records only once a zero-time event has happened.
     """
     d = ef[E_T_NOW]
     if d == 0.0:
@@ -272,11 +309,10 @@ def shift_origin(rec, cold, ef, es, shift_tc):
     for s in range(rec.shape[0]):
         rec[s, TL] -= d
         rec[s, T] -= d  # inf stays inf
-    if shift_tc:
-        for i in range(cold.shape[0]):
-            cold[i, C_TCOLL] -= d
+    for i in range(tcoll.shape[0]):
+        tcoll[i] -= d
     if es[E_NZERO] > 0:
-        for i in range(cold.shape[0]):
+        for i in range(1, es[E_NCOLD]):
             cold[i, C_ZLAST] -= d
             cold[i, C_ZFIRST_T] -= d
     ef[E_COLLAPSE_T] -= d
@@ -303,7 +339,7 @@ def _any_nan_time(rec):
 
 
 @jit
-def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
+def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
     """Process events until one of the stop conditions; return a status code.
 
     Stops before the event that would pass ``ef[E_T_STOP]`` (internal time
@@ -319,11 +355,10 @@ def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
     """
     done = 0
     idle = 0
-    shift_tc = pk[P_REG] == REG_TC
     t_stop = ef[E_T_STOP]
     while True:
         before = es[E_NCOLL] + es[E_NWALL]
-        status = _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget - done, t_stop)
+        status = _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget - done, t_stop)
         step = es[E_NCOLL] + es[E_NWALL] - before
         done += step
         idle = 0 if step > 0 else idle + 1
@@ -344,7 +379,7 @@ def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
             return ST_NONFINITE if _any_nan_time(rec) else ST_NO_EVENTS
         if code == Q.SV_YEAR:
             if ef[E_T_NOW] >= ORIGIN_YEARS * rows.shape[0] * qf[Q.QF_WIDTH]:
-                ef[E_T_STOP] -= shift_origin(rec, cold, ef, es, shift_tc)
+                ef[E_T_STOP] -= shift_origin(rec, tcoll, cold, ef, es)
                 t_stop = ef[E_T_STOP]
                 Q.restart_year(ef[E_T_NOW], rec, rows, spill, qs, qf)
             else:
@@ -354,7 +389,7 @@ def advance(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
 
 
 @jit
-def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_stop):
+def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_stop):
     """The event loop proper, written as one function on purpose.
 
     numba reference-counts arrays passed into inlined helpers, and its pruning
@@ -392,6 +427,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     collapsed = es[E_COLLAPSED]
     nzero_after = es[E_NZERO_AFTER]
     r_count = es[E_R_COUNT]
+    ncold = es[E_NCOLD]
+    cold_cap = cold.shape[0]
     cur = qs[Q.Q_CUR]
     year_end = qs[Q.Q_YEAR_END]
     nspill = qs[Q.Q_NSPILL]
@@ -411,6 +448,9 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             break
         if nfinite == 0 or ev_since + bk_since >= check_period:
             status = _ST_QUEUE
+            break
+        if ncold + 2 > cold_cap:
+            status = ST_COLD_FULL  # an event gives at most two grains a row
             break
 
         # -- pop: the earliest live entry of the current bucket (and spill)
@@ -482,7 +522,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             a = 0 if s == 0 else n - 1
             b = a
             vi = rec[_u(a), V]
-            li = _low(cold[_u(a), C_VL], cold[_u(a), C_VHI], vi)
+            li = _low_at(_u(a), vi, xref, cold)
             g = -vi if s == 0 else vi  # closing speed (for the zero-time record)
             tl_a = rec[_u(a), TL]
             tl_b = tl_a
@@ -495,9 +535,9 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             # velocity; the wall's own gap is used up
             g1 = rec[_u(lu1), V] - rec[_u(u1), V]
             if lu1 < n:  # a grain, not the wall record
-                g1 += _low(cold[_u(lu1), C_VL], cold[_u(lu1), C_VHI], rec[_u(lu1), V])
+                g1 += _low_at(_u(lu1), rec[_u(lu1), V], xref, cold)
             if u1 < n:
-                g1 -= _low(cold[_u(u1), C_VL], cold[_u(u1), C_VHI], rec[_u(u1), V])
+                g1 -= _low_at(_u(u1), rec[_u(u1), V], xref, cold)
             rec[_u(u1), H] -= g1 * (t - max(rec[_u(lu1), TL], rec[_u(u1), TL]))
         else:
             if s == 0:
@@ -534,11 +574,13 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             g2 = vb - v2
             la = 0.0
             lb = 0.0
+            l1 = 0.0
+            l2 = 0.0
             if tight:
-                la = _low(cold[_u(a), C_VL], cold[_u(a), C_VHI], va)
-                lb = _low(cold[_u(b), C_VL], cold[_u(b), C_VHI], vb)
-                l1 = _low(cold[_u(lu1), C_VL], cold[_u(lu1), C_VHI], v1) if lu1 < n else 0.0
-                l2 = _low(cold[_u(u2), C_VL], cold[_u(u2), C_VHI], v2) if u2 < n else 0.0
+                la = _low_at(_u(a), va, xref, cold)
+                lb = _low_at(_u(b), vb, xref, cold)
+                l1 = _low_at(_u(lu1), v1, xref, cold) if lu1 < n else 0.0
+                l2 = _low_at(_u(u2), v2, xref, cold) if u2 < n else 0.0
                 g += la - lb
                 g1 += l1 - la
                 g2 += lb - l2
@@ -552,8 +594,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
         if n_upd == 2:
             elastic = False
             if reg == REG_TC:
-                elastic = t - cold[_u(a), C_TCOLL] < tc_int
-                cold[_u(a), C_TCOLL] = t
+                elastic = t - tcoll[_u(a)] < tc_int
+                tcoll[_u(a)] = t
                 if elastic:
                     ntc += 1
             elif reg == REG_CUTOFF:
@@ -563,26 +605,25 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             rec[_u(a), TL] = t
             nv, nl, dl = _bounce(vi, li, elastic, wall_alpha)
             rec[_u(a), V] = nv
-            cold[_u(a), C_VL] = nl
-            cold[_u(a), C_VHI] = nv
+            ncold = _set_low(_u(a), nl, nv, ncold, xref, cold)
             loss += dl
             sumv2 += nv * nv - vi * vi
             nwall += 1
             # the other slot's new closing speed, for its new time
             gn1 = rec[_u(lu1), V] - rec[_u(u1), V]
             if lu1 < n:
-                gn1 += _low(cold[_u(lu1), C_VL], cold[_u(lu1), C_VHI], rec[_u(lu1), V])
+                gn1 += _low_at(_u(lu1), rec[_u(lu1), V], xref, cold)
             if u1 < n:
-                gn1 -= _low(cold[_u(u1), C_VL], cold[_u(u1), C_VHI], rec[_u(u1), V])
+                gn1 -= _low_at(_u(u1), rec[_u(u1), V], xref, cold)
             gn2 = gn1
         else:
             rec[_u(a), TL] = t
             rec[_u(b), TL] = t
             elastic = False
             if reg == REG_TC:
-                elastic = (t - cold[_u(a), C_TCOLL] < tc_int) or (t - cold[_u(b), C_TCOLL] < tc_int)
-                cold[_u(a), C_TCOLL] = t
-                cold[_u(b), C_TCOLL] = t
+                elastic = (t - tcoll[_u(a)] < tc_int) or (t - tcoll[_u(b)] < tc_int)
+                tcoll[_u(a)] = t
+                tcoll[_u(b)] = t
                 if elastic:
                     ntc += 1
             elif reg == REG_CUTOFF:
@@ -595,10 +636,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 rec[_u(a), V] = vb
                 rec[_u(b), V] = va
                 if tight:  # the low parts go with them (else they lapse)
-                    cold[_u(a), C_VL] = lb
-                    cold[_u(a), C_VHI] = vb
-                    cold[_u(b), C_VL] = la
-                    cold[_u(b), C_VHI] = va
+                    ncold = _set_low(_u(a), lb, vb, ncold, xref, cold)
+                    ncold = _set_low(_u(b), la, va, ncold, xref, cold)
             else:
                 # c -/+ alpha*g/2 around the pair's mean c: for a tight pair
                 # (a cluster moving as one) in double-double; otherwise in
@@ -613,10 +652,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                     merged = nva == nvb
                     if merged:
                         es[E_NMERGE] += 1
-                    cold[_u(a), C_VL] = nla
-                    cold[_u(a), C_VHI] = nva
-                    cold[_u(b), C_VL] = nlb
-                    cold[_u(b), C_VHI] = nvb
+                    ncold = _set_low(_u(a), nla, nva, ncold, xref, cold)
+                    ncold = _set_low(_u(b), nlb, nvb, ncold, xref, cold)
                 else:
                     # the grains' low parts lapse with the new velocities
                     c = 0.5 * (va + vb)
@@ -637,8 +674,8 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             gn1 = (nvb if lu1 == b else v1) - nva
             gn2 = nvb - (nva if u2 == a else v2)
             if tight:
-                nla = _low(cold[_u(a), C_VL], cold[_u(a), C_VHI], nva)
-                nlb = _low(cold[_u(b), C_VL], cold[_u(b), C_VHI], nvb)
+                nla = _low_at(_u(a), nva, xref, cold)
+                nlb = _low_at(_u(b), nvb, xref, cold)
                 gn1 += (nlb if lu1 == b else l1) - nla
                 gn2 += nlb - (nla if u2 == a else l2)
 
@@ -659,7 +696,9 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
             nzero += 1
             if collapsed:
                 nzero_after += 1
-            zg = _run_speed(g, cold[_u(a), C_ZLAST], tl_a, cold[_u(a), C_ZG], cold[_u(b), C_ZLAST], tl_b, cold[_u(b), C_ZG])
+            ra, ncold = _row(_u(a), ncold, xref)
+            rb, ncold = _row(_u(b), ncold, xref)
+            zg = _run_speed(g, cold[_u(ra), C_ZLAST], tl_a, cold[_u(ra), C_ZG], cold[_u(rb), C_ZLAST], tl_b, cold[_u(rb), C_ZG])
             if g < COLLAPSE_DECAY * zg and not elastic:
                 # the run's closing speed shrank by COLLAPSE_DECAY: the pair
                 # (or the grain and its wall) merges, as the exact dynamics
@@ -669,44 +708,54 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
                 merged = True
                 if n_upd == 2:
                     rec[_u(a), V] = 0.0
-                    cold[_u(a), C_VL] = 0.0
-                    cold[_u(a), C_VHI] = 0.0
+                    cold[_u(ra), C_VL] = 0.0
+                    cold[_u(ra), C_VHI] = 0.0
                     loss += nv * nv
                     sumv2 -= nv * nv
+                    # the other slot's closing speed with the grain at rest
+                    gn1 = rec[_u(lu1), V] - rec[_u(u1), V]
+                    if lu1 < n:
+                        gn1 += _low_at(_u(lu1), rec[_u(lu1), V], xref, cold)
+                    if u1 < n:
+                        gn1 -= _low_at(_u(u1), rec[_u(u1), V], xref, cold)
+                    gn2 = gn1
                 else:
                     m = _collide_tight(va, la, vb, lb, g, alpha, True, zg)[0]
                     rec[_u(a), V] = m
                     rec[_u(b), V] = m
-                    cold[_u(a), C_VL] = 0.0
-                    cold[_u(a), C_VHI] = m
-                    cold[_u(b), C_VL] = 0.0
-                    cold[_u(b), C_VHI] = m
+                    cold[_u(ra), C_VL] = 0.0
+                    cold[_u(ra), C_VHI] = m
+                    cold[_u(rb), C_VL] = 0.0
+                    cold[_u(rb), C_VHI] = m
                     loss += (0.5 - loss_coef) * g * g
                     sumv2 += 2.0 * m * m - (nva * nva + nvb * nvb)
+                    # the outer slots' closing speeds with the merged velocity
+                    gn1 = ((m if lu1 == b else v1) - m) + (0.0 if lu1 == b else l1)
+                    gn2 = (m - (m if u2 == a else v2)) - (0.0 if u2 == a else l2)
             run_a = 0.0
             start = float(ncoll)
-            if cold[_u(a), C_ZLAST] == tl_a:
-                run_a = cold[_u(a), C_ZRUN]
-                start = min(start, cold[_u(a), C_ZSTART])
+            if cold[_u(ra), C_ZLAST] == tl_a:
+                run_a = cold[_u(ra), C_ZRUN]
+                start = min(start, cold[_u(ra), C_ZSTART])
             run_b = 0.0
-            if cold[_u(b), C_ZLAST] == tl_b:
-                run_b = cold[_u(b), C_ZRUN]
-                start = min(start, cold[_u(b), C_ZSTART])
+            if cold[_u(rb), C_ZLAST] == tl_b:
+                run_b = cold[_u(rb), C_ZRUN]
+                start = min(start, cold[_u(rb), C_ZSTART])
             z = max(run_a, run_b) + 1.0
-            cold[_u(a), C_ZRUN] = z
-            cold[_u(a), C_ZSTART] = start
-            cold[_u(a), C_ZLAST] = t
-            cold[_u(a), C_ZG] = zg
-            cold[_u(b), C_ZRUN] = z
-            cold[_u(b), C_ZSTART] = start
-            cold[_u(b), C_ZLAST] = t
-            cold[_u(b), C_ZG] = zg
-            if cold[_u(a), C_ZFIRST] < 0.0:
-                cold[_u(a), C_ZFIRST] = float(ncoll)
-                cold[_u(a), C_ZFIRST_T] = t
-            if cold[_u(b), C_ZFIRST] < 0.0:
-                cold[_u(b), C_ZFIRST] = float(ncoll)
-                cold[_u(b), C_ZFIRST_T] = t
+            cold[_u(ra), C_ZRUN] = z
+            cold[_u(ra), C_ZSTART] = start
+            cold[_u(ra), C_ZLAST] = t
+            cold[_u(ra), C_ZG] = zg
+            cold[_u(rb), C_ZRUN] = z
+            cold[_u(rb), C_ZSTART] = start
+            cold[_u(rb), C_ZLAST] = t
+            cold[_u(rb), C_ZG] = zg
+            if cold[_u(ra), C_ZFIRST] < 0.0:
+                cold[_u(ra), C_ZFIRST] = float(ncoll)
+                cold[_u(ra), C_ZFIRST_T] = t
+            if cold[_u(rb), C_ZFIRST] < 0.0:
+                cold[_u(rb), C_ZFIRST] = float(ncoll)
+                cold[_u(rb), C_ZFIRST_T] = t
             if (merged or z >= zmax) and not collapsed:
                 collapsed = 1
                 es[E_COLLAPSE_N] = np.int64(start)
@@ -771,6 +820,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
     es[E_COLLAPSED] = collapsed
     es[E_NZERO_AFTER] = nzero_after
     es[E_R_COUNT] = r_count
+    es[E_NCOLD] = ncold
     qs[Q.Q_CUR] = cur
     qs[Q.Q_YEAR_END] = year_end
     qs[Q.Q_NSPILL] = nspill
@@ -782,7 +832,7 @@ def _events(rec, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_
 
 
 @jit
-def shift_velocities(u, t, rec, cold, pk):
+def shift_velocities(u, t, rec, xref, cold, pk):
     """Subtract ``u`` from every velocity, keeping every gap at time ``t``.
 
     Closing speeds do not change in exact arithmetic; their round-off
@@ -798,26 +848,26 @@ def shift_velocities(u, t, rec, cold, pk):
         lg = _left(s, last)
         vl = rec[lg, V]
         vr = rec[s, V]
-        ll = _low_of(lg, rec, cold)
-        lr = _low_of(s, rec, cold)
+        ll = _low_of(lg, rec, xref, cold)
+        lr = _low_of(s, rec, xref, cold)
         vl2, ll2 = (_dd_add(vl, ll, -u) if ll != 0.0 else (vl - u, 0.0)) if lg < n else (vl, ll)  # the wall record does not move
         vr2, lr2 = (_dd_add(vr, lr, -u) if lr != 0.0 else (vr - u, 0.0)) if s < n else (vr, lr)
         dg = ((vl2 - vr2) + (ll2 - lr2)) - ((vl - vr) + (ll - lr))
         if dg != 0.0:
             rec[s, H] += dg * (t - max(rec[lg, TL], rec[s, TL]))
     for i in range(n):
-        li = _low_of(i, rec, cold)
-        if li != 0.0:
+        li = _low_of(i, rec, xref, cold)
+        if li != 0.0:  # the grain owns a row
             nv, nl = _dd_add(rec[i, V], li, -u)
             rec[i, V] = nv
-            cold[i, C_VL] = nl
-            cold[i, C_VHI] = nv
+            cold[xref[i], C_VL] = nl
+            cold[xref[i], C_VHI] = nv
         else:
             rec[i, V] = rec[i, V] - u
 
 
 @jit
-def renormalise(k, rec, cold, qf, ef, es):
+def renormalise(k, rec, tcoll, cold, qf, ef, es):
     """Scale velocities by ``2**k`` and the clock by ``2**-k``; exact, O(n).
 
     Every stored time (and the origin), the bucket width and the
@@ -830,8 +880,9 @@ def renormalise(k, rec, cold, qf, ef, es):
         rec[i, V] *= up
         rec[i, TL] *= down
         rec[i, T] *= down
-    for i in range(cold.shape[0]):
-        cold[i, C_TCOLL] *= down
+    for i in range(tcoll.shape[0]):
+        tcoll[i] *= down
+    for i in range(1, es[E_NCOLD]):  # row 0 holds the defaults
         cold[i, C_ZLAST] *= down
         cold[i, C_ZFIRST_T] *= down
         cold[i, C_ZG] *= up

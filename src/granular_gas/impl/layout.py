@@ -25,17 +25,20 @@ V = 1  # velocity of the grain (internal units)
 TL = 2  # internal time of the grain's last event
 T = 3  # next event time of this slot (inf: none)
 REC_NCOL = 4
-# -- the per-grain ``cold`` record ---------------------------------------------
-C_TCOLL = 0  # internal time of the last collision (TC model)
-C_ZRUN = 1  # length of the current run of zero-time events
-C_ZSTART = 2  # N when that run began
-C_ZLAST = 3  # internal time of the grain's last zero-time event
-C_ZFIRST = 4  # N at the grain's first zero-time event (-1: none yet)
-C_ZFIRST_T = 5  # internal time of that event
-C_ZG = 6  # closing speed (internal units) at the start of the current zero-time run
-C_VL = 7  # low part of the grain's velocity: it is V + VL (a double-double) ...
-C_VHI = 8  # ... while V still equals this, the V it was set with (else VL is 0)
-C_NCOL = 9
+# -- the sparse per-grain ``cold`` record: grain i's row is xref[i] (0: none yet) --
+C_ZRUN = 0  # length of the current run of zero-time events
+C_ZSTART = 1  # N when that run began
+C_ZLAST = 2  # internal time of the grain's last zero-time event
+C_ZFIRST = 3  # N at the grain's first zero-time event (-1: none yet)
+C_ZFIRST_T = 4  # internal time of that event
+C_ZG = 5  # closing speed (internal units) at the start of the current zero-time run
+C_VL = 6  # low part of the grain's velocity: it is V + VL (a double-double) ...
+C_VHI = 7  # ... while V still equals this, the V it was set with (else VL is 0)
+C_NCOL = 8
+# Every row starts as (and row 0 always is) the state of a grain without
+# zero-time events or a low part.
+COLD_DEFAULT = (0.0, 0.0, -math.inf, -1.0, 0.0, 0.0, 0.0, 0.0)
+COLD_ROWS_FIRST = 256  # rows of a new run's cold record (it grows by doubling)
 
 # boundary
 WALLS = 0
@@ -85,7 +88,8 @@ E_R_COUNT = 9  # collisions counted into E_R_ACC
 E_NZERO_AFTER = 10  # zero-time collisions after the collapse onset
 E_SHIFTS = 11  # moves of the clock's origin
 E_NMERGE = 12  # inelastic collisions after which the pair's velocities are equal
-E_NINT = 13
+E_NCOLD = 13  # rows of ``cold`` in use (row 0, the defaults, included)
+E_NINT = 14
 
 # -- status codes returned by engine.advance() --------------------------------------
 ST_TARGET = 0  # N reached n_target
@@ -98,10 +102,12 @@ ST_NONFINITE = 6  # a velocity, gap or event time is not finite: the run cannot 
 ST_STUCK = 7  # the queue found no event repeatedly although some are pending (a bug)
 _ST_QUEUE = 8  # internal: the queue needs a compiled call (see queue.service)
 _ST_REFILL = 9  # internal: the queue's spill list is full (see queue.refill)
+ST_COLD_FULL = 10  # the cold record may be too small for the next event: grow it (grow_cold) and go on
 
 # -- the calendar queue (see queue.py) ------------------------------------------------
 ROW = 16  # int32 per bucket row: a count and 15 entries, one cache line
-# One row per this many slots: with about three events per bucket, a year
+# About one row per this many slots (the power of two nearest to
+# slots / SLOTS_PER_BUCKET_ROW): with about three events per bucket, a year
 # (all rows once) still spans a few events per slot, and the rows stay small
 # enough to share the cache with the slot records (measured in bench/).
 SLOTS_PER_BUCKET_ROW = 4
@@ -128,8 +134,10 @@ SV_YEAR = 2  # the year is over: the caller starts the next (new_year or restart
 
 def allocate_queue(n_slots):
     """Rows, spill list and state of an empty queue for ``n_slots`` slots."""
+    # the nearest power of two (rather than the next): at most 1.41 times
+    # the rows wanted, not 2 (at n = 10^7: 13 bytes per grain, not 27)
     m = 16
-    while m * SLOTS_PER_BUCKET_ROW < n_slots:
+    while m * SLOTS_PER_BUCKET_ROW * math.sqrt(2.0) < n_slots:
         m *= 2
     rows = np.zeros((m, ROW), dtype=np.int32)
     spill = np.zeros(n_slots + 64, dtype=np.int32)
@@ -142,7 +150,9 @@ class Arrays(NamedTuple):
     """Every array the kernels of one run work on (the arguments of ``engine.advance``)."""
 
     rec: np.ndarray  # (slots, REC_NCOL) float64
-    cold: np.ndarray  # (grains, C_NCOL) float64
+    tcoll: np.ndarray  # (grains,) float64 with the TC model, else (0,)
+    xref: np.ndarray  # (grains,) int32: each grain's row of cold (0: none)
+    cold: np.ndarray  # (rows, C_NCOL) float64, sparse (see grow_cold)
     rows: np.ndarray  # (buckets, ROW) int32
     spill: np.ndarray  # (slots + 64,) int32
     qs: np.ndarray  # (Q_NINT,) int64
@@ -153,13 +163,15 @@ class Arrays(NamedTuple):
     pk: np.ndarray  # (P_NINT,) int64
 
 
-def allocate(params, x, v, renorm_below):
-    """The kernel's arrays for a run of ``params`` (a ``RunParameters``) from the
-    initial state ``x``, ``v`` (sorted positions, velocities, physical units).
+def slot_records(params, x, v):
+    """The slot records ``rec`` of a run of ``params`` (a ``RunParameters``) from
+    the initial state ``x``, ``v`` (sorted positions, velocities, physical
+    units), and the exponent ``K`` of its internal units.
 
     Velocities are scaled by the power of two ``2**K`` that brings max|v| into
-    [0.5, 1), the clock and ``t_c``, ``t_end``, ``delta`` with them; no event
-    is scheduled yet (every ``T`` is inf, the queue empty).
+    [0.5, 1); no event is scheduled yet (every ``T`` is inf).  Built before
+    the other arrays (:func:`allocate`), so that the caller can let ``x`` and
+    ``v`` go first: at n = 10^7 they are 16 of a run's bytes per grain.
     """
     n = x.shape[0]
     ring = params.boundary == "periodic"
@@ -167,21 +179,31 @@ def allocate(params, x, v, renorm_below):
     k0 = -math.frexp(vmax)[1] if vmax > 0 else 0
     n_slots = n if ring else n + 1
     rec = np.zeros((n_slots, REC_NCOL))
-    # the state is the gaps (see engine.py)
+    # the state is the gaps (see engine.py); written in place, no temporaries
     if ring:
-        rec[1:n, H] = np.diff(x)
+        np.subtract(x[1:], x[:-1], out=rec[1:n, H])
         rec[0, H] = x[0] + params.length - x[-1]
     elif n:
         rec[0, H] = x[0]
-        rec[1:n, H] = np.diff(x)
+        np.subtract(x[1:], x[:-1], out=rec[1:n, H])
         rec[n, H] = params.length - x[-1]
         rec[n, TL] = -np.inf  # the wall record (see engine.py)
-    rec[:n, V] = np.ldexp(v, k0)
+    np.ldexp(v, k0, out=rec[:n, V])
     rec[:, T] = np.inf
-    cold = np.zeros((n, C_NCOL))
-    cold[:, C_TCOLL] = -np.inf
-    cold[:, C_ZLAST] = -np.inf
-    cold[:, C_ZFIRST] = -1.0
+    return rec, k0
+
+
+def allocate(params, rec, k0, renorm_below):
+    """Every kernel array of a run of ``params`` around its slot records
+    ``rec`` (from :func:`slot_records`, exponent ``k0``): the clock and
+    ``t_c``, ``t_end``, ``delta`` in internal units, the queue empty.
+    """
+    ring = params.boundary == "periodic"
+    n_slots = rec.shape[0]
+    n = n_slots if ring else n_slots - 1
+    tcoll = np.full(n if params.regularization == "tc" else 0, -np.inf)
+    xref = np.zeros(n, dtype=np.int32)
+    cold = grow_cold(np.empty((0, C_NCOL)), n)
     rows, spill, qs, qf = allocate_queue(n_slots)
 
     pf = np.zeros(P_NFLOAT)
@@ -198,10 +220,22 @@ def allocate(params, x, v, renorm_below):
     ef = np.zeros(E_NFLOAT)
     es = np.zeros(E_NINT, dtype=np.int64)
     es[E_K] = k0
+    es[E_NCOLD] = 1  # row 0: the defaults
     with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
         ef[E_SUMV2] = sum_squares(rec[:n, V])
     ef[E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
     # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
     ef[E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
     ef[E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
-    return Arrays(rec, cold, rows, spill, qs, qf, ef, es, pf, pk)
+    return Arrays(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk)
+
+
+def grow_cold(cold, n):
+    """``cold`` with more rows (about twice, at most ``n + 3``: every grain's
+    and the defaults', and the two the event loop keeps free), the new ones
+    at their defaults; the first call, with no rows, gives ``COLD_ROWS_FIRST``."""
+    rows = min(max(2 * cold.shape[0], COLD_ROWS_FIRST), n + 3)
+    out = np.empty((rows, C_NCOL))
+    out[: cold.shape[0]] = cold
+    out[cold.shape[0]:] = COLD_DEFAULT
+    return out

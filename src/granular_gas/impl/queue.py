@@ -50,6 +50,8 @@ OCC_LOW = 0.3 * OCC_TARGET
 # Prefetch the next bucket's records only where they would miss the cache.
 PREFETCH_ABOVE_SLOTS = 1 << 16
 MAX_RETUNE = 64.0
+# estimate_width looks at about this many slots.
+WIDTH_SAMPLE = 1 << 16
 # The width never falls below t_now * MIN_WIDTH_REL, so that bucket indices
 # stay far inside the int64 range.
 MIN_WIDTH_REL = 2.0**-50
@@ -131,16 +133,30 @@ def _clamp_width(width, t_now):
 
 @jit
 def estimate_width(t_now, rec):
-    """A width that puts about one of the earliest pending events in each bucket."""
-    ahead = rec[:, T][np.isfinite(rec[:, T])] - t_now
-    if ahead.shape[0] == 0:
+    """A width that puts about one of the earliest pending events in each bucket.
+
+    From every ``stride``-th slot, at most ``WIDTH_SAMPLE`` of them (all
+    below that): no copy of every time, which at n = 10^7 would double the
+    run's memory for a moment.  The re-tuning corrects the estimate anyway.
+    """
+    ns = rec.shape[0]
+    stride = max(1, ns // WIDTH_SAMPLE)
+    ahead = np.empty((ns + stride - 1) // stride)
+    m = 0
+    for s in range(0, ns, stride):
+        t = rec[s, T]
+        if np.isfinite(t):
+            ahead[m] = t - t_now
+            m += 1
+    if m == 0:
         return _clamp_width(1.0, t_now)
-    ahead = np.sort(ahead)
-    k = max(1, ahead.shape[0] // 8)
-    w = OCC_TARGET * ahead[k - 1] / k
+    ahead = np.sort(ahead[:m])
+    k = max(1, m // 8)
+    # the k-th earliest of the sample is about the (k * stride)-th of all
+    w = OCC_TARGET * ahead[k - 1] / (k * stride)
     if not (w > 0.0):
         # the earliest events are all due now (for example overlapping grains)
-        w = ahead[-1] / ahead.shape[0]
+        w = ahead[-1] / (m * stride)
     return _clamp_width(w, t_now)
 
 
