@@ -44,6 +44,25 @@ def test_same_state_as_engine():
     np.testing.assert_allclose(ds.x_final.values, out["x"], rtol=0, atol=1e-8)
 
 
+def test_same_state_as_engine_at_large_n():
+    # above 2**16 slots the engine prefetches the next bucket's records and
+    # lets new entries wait in a buffer while their rows are prefetched: the
+    # queue must still pop every event in order (a lost or late event would
+    # change the collisions of its neighbourhood, hence velocities, and the
+    # time of the last event).  Two events per grain: by five, round-off
+    # (positions there, gaps here) has grown to O(1) in a few dense spots
+    # through the gas's chaos, in either engine and at any n
+    n = 70000
+    x, v = start(n, float(n), 22)
+    events = 2 * n
+    out = tree.simulate(x, v, float(n), 0.8, events)
+    ds = gg.simulate(x0=x, v0=v, length=float(n), alpha=0.8, max_events=events, final_state=True)
+    assert (ds.attrs["collisions"], ds.attrs["wall_hits"]) == (out["collisions"], out["wall_hits"])
+    assert ds.attrs["final_t"] == pytest.approx(out["t"], rel=1e-10)
+    np.testing.assert_allclose(ds.v_final.values, out["v"], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ds.x_final.values, out["x"], rtol=0, atol=1e-8 * n / 400)
+
+
 def test_elastic_energy_and_momentum():
     # alpha = 1: energy is conserved; far from the walls, so is momentum
     n = 400

@@ -87,6 +87,10 @@ from .prefetch import prefetch_row
 ORIGIN_YEARS = 4.0
 # Queue services in a row without an event before advance() gives up.
 IDLE_SERVICES = 4
+# At large n a new entry for a later bucket waits in a small buffer while
+# its row (a random cache line) is prefetched; the buffer is emptied before
+# the pop reads a later bucket, so it never hides an event.
+PENDING = 8
 # A zero-time run in which the closing speed fell below this fraction of its
 # value at the run's start is a collapse (its pair merges): the double-double
 # velocities would resolve smaller relative speeds still, but a finite
@@ -199,6 +203,24 @@ def _bounce(vi, li, elastic, wall_alpha):
         return -vi, -li, 0.0
     nv = -wall_alpha * vi
     return nv, -wall_alpha * li, (1.0 - wall_alpha * wall_alpha) * vi * vi
+
+
+@jit
+def _flush(npend, pend_slot, pend_row, rows, spill, nspill):
+    """Write the pending entries into their rows (or the spill list); ``(nspill, overflow)``."""
+    overflow = False
+    for j in range(npend):
+        rr = pend_row[j]
+        kk = rows[rr, 0]
+        if kk < Q.ROW - 1:
+            rows[rr, kk + 1] = pend_slot[j]
+            rows[rr, 0] = kk + 1
+        elif nspill < spill.shape[0]:
+            spill[nspill] = pend_slot[j]
+            nspill += 1
+        else:
+            overflow = True  # only stale or duplicate entries fill it: refill
+    return nspill, overflow
 
 
 @jit
@@ -437,6 +459,11 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
     ev_since = qs[Q.Q_EV_SINCE]
     bk_since = qs[Q.Q_BK_SINCE]
     inv_w = qf[Q.QF_INV_WIDTH]
+    pend_slot = np.empty(PENDING, dtype=np.int64)
+    pend_row = np.empty(PENDING, dtype=np.int64)
+    npend = 0
+    pend_cur = cur
+    overflow = False
 
     status = ST_BUDGET
     for _ in range(budget):
@@ -457,6 +484,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
         s = -1
         tb = np.inf
         while True:
+            if npend > 0 and cur > pend_cur:
+                nspill, lost = _flush(npend, pend_slot, pend_row, rows, spill, nspill)
+                overflow = overflow or lost
+                npend = 0
             r = cur & mask
             k = rows[_u(r), 0]
             if prefetch:
@@ -790,6 +821,14 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
             if fin_old and Q.bucket(old, cur, inv_w) == fb:
                 continue  # the old entry, in the same bucket, stays live
             rr = np.int64(fb) & mask
+            if prefetch and fb > cur and npend < PENDING:
+                prefetch_row(rows, rr)
+                pend_slot[npend] = u
+                pend_row[npend] = rr
+                npend += 1
+                pend_cur = cur
+                nentries += 1
+                continue
             kk = rows[_u(rr), 0]
             if kk < Q.ROW - 1:
                 rows[_u(rr), kk + 1] = u
@@ -804,10 +843,21 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
 
         if stop:
             break
-        if full:
+        if full or overflow:
             status = _ST_REFILL
             break
 
+    if npend > 0:
+        nspill, lost = _flush(npend, pend_slot, pend_row, rows, spill, nspill)
+        if lost and status != _ST_REFILL:
+            qs[Q.Q_NSPILL] = nspill
+            qs[Q.Q_CUR] = cur
+            qs[Q.Q_YEAR_END] = year_end
+            Q.refill(rec, rows, spill, qs, qf)  # the queue stays complete whatever the status
+            year_end = qs[Q.Q_YEAR_END]
+            nspill = qs[Q.Q_NSPILL]
+            nentries = qs[Q.Q_NENTRIES]
+            nfinite = qs[Q.Q_NFINITE]
     ef[E_T_NOW] = t_now
     ef[E_SUMV2] = sumv2
     ef[E_LOSS] = loss
