@@ -1,7 +1,14 @@
-"""Benchmark: collisions per second of the engine against two baselines.
+"""Benchmark: the engine against its three baselines.
 
-    python bench/bench_engine.py            # n = 10^2 ... 10^6, 3 runs each
-    python bench/bench_engine.py --quick    # n = 10^2 ... 10^4
+    python bench/bench_engine.py              # the tree (bench_tree.py), then n = 10^2 ... 10^6 against the references
+    python bench/bench_engine.py --quick      # the tree at n = 10^4 only, then n = 10^2 ... 10^4
+    python bench/bench_engine.py --no-tree    # only the references below
+
+First the strong baseline: ``bench/bench_tree.py`` (a plain numba
+tournament-tree engine, the issue's three cases interleaved in one process,
+median engine/tree ratio with its spread, compile and load times, peak
+memory, and the n = 10^7 run; ``--no-big`` and ``--big-events`` are passed
+on to it).  Then the references below.
 
 Case (the paper's): alpha = 0.9, L = n, walls, uniform start, to tau = 20 (seeds 0, 1, ...).
 Each n runs in a fresh process, so its peak memory (max RSS, minus the
@@ -92,10 +99,22 @@ def main():
     ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--worker", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--json", help="also write the results to this file")
+    ap.add_argument("--no-tree", action="store_true", help="skip the tournament-tree comparison (bench_tree.py)")
+    ap.add_argument("--no-big", action="store_true", help="bench_tree.py: skip its n = 10^7 run")
+    ap.add_argument("--big-events", type=int, default=0, help="bench_tree.py: n = 10^7 for this many events")
     args = ap.parse_args()
     if args.worker:
         worker(args.worker, args.reps)
         return
+    if not args.no_tree:
+        tree_args = [sys.executable, os.path.join(HERE, "bench_tree.py")]
+        tree_args += ["--quick"] if args.quick else []
+        tree_args += ["--no-big"] if args.no_big else []
+        tree_args += ["--big-events", str(args.big_events)] if args.big_events else []
+        print("== against the tournament tree (bench/bench_tree.py)", flush=True)
+        subprocess.run(tree_args, check=True)
+        print()
+        print("== against the paper's algorithm and a pure-Python heapq engine", flush=True)
     sizes = [10**2, 10**3, 10**4] if args.quick else [10**2, 10**3, 10**4, 10**5, 10**6]
     print(f"machine: {os.cpu_count()} cores; python {sys.version.split()[0]}; case alpha={ALPHA}, L=n, walls, tau={TAU}")
     comp = compile_time()

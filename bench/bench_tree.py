@@ -246,6 +246,9 @@ def main():
             f"| {n:.0e} | {r['alpha']} | {r['tau']:.0f} | {r['events']:.1e} | {statistics.median(r['engine_rates']) / 1e6:.2f} | "
             f"{statistics.median(r['tree_rates']) / 1e6:.2f} | {fmt_range(r['ratios'])} | {TARGETS[n]:.1f} | {mem[0]} | {mem[1]} |"
         )
+    verdict = [f"n = {r['n']:.0e}: {statistics.median(r['ratios']):.2f} "
+               f"{'>=' if statistics.median(r['ratios']) >= TARGETS[r['n']] else '<'} {TARGETS[r['n']]}" for r in rows]
+    print("targets (median engine / tree): " + "; ".join(verdict))
     print()
     for r in rows:
         e, t = r["engine"], r["tree"]
