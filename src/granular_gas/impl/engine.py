@@ -205,7 +205,7 @@ def _bounce(vi, li, elastic, wall_alpha):
     return nv, -wall_alpha * li, (1.0 - wall_alpha * wall_alpha) * vi * vi
 
 
-@jit
+@jit_call
 def _flush(npend, pend_slot, pend_row, rows, spill, nspill):
     """Write the pending entries into their rows (or the spill list); ``(nspill, overflow)``."""
     overflow = False
