@@ -463,7 +463,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
     pend_row = np.empty(PENDING, dtype=np.int64)
     npend = 0
     pend_cur = cur
-    overflow = False
+    overflow = False  # a flush found the spill list full
+    full = False  # an event's reschedule found it full
 
     status = ST_BUDGET
     for _ in range(budget):
@@ -485,9 +486,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
         tb = np.inf
         while True:
             if npend > 0 and cur > pend_cur:
-                nspill, lost = _flush(npend, pend_slot, pend_row, rows, spill, nspill)
-                overflow = overflow or lost
+                nspill, overflow = _flush(npend, pend_slot, pend_row, rows, spill, nspill)
                 npend = 0
+                if overflow:
+                    break  # an entry of this bucket or a later one is lost: refill first
             r = cur & mask
             k = rows[_u(r), 0]
             if prefetch:
@@ -534,6 +536,9 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
             bk_since += 1
             if cur >= year_end or nentries == 0:
                 break
+        if overflow:
+            status = _ST_REFILL
+            break
         if s < 0:
             status = _ST_QUEUE
             break
@@ -849,15 +854,18 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
 
     if npend > 0:
         nspill, lost = _flush(npend, pend_slot, pend_row, rows, spill, nspill)
-        if lost and status != _ST_REFILL:
-            qs[Q.Q_NSPILL] = nspill
-            qs[Q.Q_CUR] = cur
-            qs[Q.Q_YEAR_END] = year_end
-            Q.refill(rec, rows, spill, qs, qf)  # the queue stays complete whatever the status
-            year_end = qs[Q.Q_YEAR_END]
-            nspill = qs[Q.Q_NSPILL]
-            nentries = qs[Q.Q_NENTRIES]
-            nfinite = qs[Q.Q_NFINITE]
+        overflow = overflow or lost
+    if (overflow or full) and status != _ST_REFILL:
+        # an entry was lost on an exit that does not refill (a stop at a
+        # collapse, the time limit): the queue stays complete whatever the status
+        qs[Q.Q_NSPILL] = nspill
+        qs[Q.Q_CUR] = cur
+        qs[Q.Q_YEAR_END] = year_end
+        Q.refill(rec, rows, spill, qs, qf)
+        year_end = qs[Q.Q_YEAR_END]
+        nspill = qs[Q.Q_NSPILL]
+        nentries = qs[Q.Q_NENTRIES]
+        nfinite = qs[Q.Q_NFINITE]
     ef[E_T_NOW] = t_now
     ef[E_SUMV2] = sumv2
     ef[E_LOSS] = loss

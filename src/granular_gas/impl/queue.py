@@ -136,7 +136,8 @@ def estimate_width(t_now, rec):
     """A width that puts about one of the earliest pending events in each bucket.
 
     From every ``stride``-th slot, at most ``WIDTH_SAMPLE`` of them (all
-    below that): no copy of every time, which at n = 10^7 would double the
+    below that), or from every ``stride``-th pending event if that sample
+    holds too few: no copy of every time, which at n = 10^7 would double the
     run's memory for a moment.  The re-tuning corrects the estimate anyway.
     """
     ns = rec.shape[0]
@@ -148,6 +149,24 @@ def estimate_width(t_now, rec):
         if np.isfinite(t):
             ahead[m] = t - t_now
             m += 1
+    if m < 64 and stride > 1:
+        # few pending events, so few in the sample (maybe none): take every
+        # stride-th of the pending ones instead, found by counting them first
+        nfin = 0
+        for s in range(ns):
+            if np.isfinite(rec[s, T]):
+                nfin += 1
+        stride = max(1, nfin // WIDTH_SAMPLE)
+        ahead = np.empty(max(1, (nfin + stride - 1) // stride))
+        m = 0
+        j = 0
+        for s in range(ns):
+            t = rec[s, T]
+            if np.isfinite(t):
+                if j % stride == 0:
+                    ahead[m] = t - t_now
+                    m += 1
+                j += 1
     if m == 0:
         return _clamp_width(1.0, t_now)
     ahead = np.sort(ahead[:m])
