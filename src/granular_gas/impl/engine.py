@@ -282,6 +282,18 @@ def _set_low(i, vl, vhi, ncold, xref, cold):
 
 
 @jit
+def _closing_speed(lu, u, n, rec, xref, cold):
+    """Closing speed of slot ``u`` (left record ``lu``) with the grains' low parts
+    (the wall record, index ``n``, has none); for the wall events."""
+    g = rec[lu, V] - rec[u, V]
+    if lu < n:
+        g += _low_at(lu, rec[lu, V], xref, cold)
+    if u < n:
+        g -= _low_at(u, rec[u, V], xref, cold)
+    return g
+
+
+@jit
 def _low_of(i, rec, xref, cold):
     """The low part of record ``i``'s velocity (0 for the wall record; for the cold paths)."""
     if i >= xref.shape[0]:
@@ -569,11 +581,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
             lu1 = u1 - 1 if u1 > 0 else last
             # the gap on the grain's other side moves on to t with the old
             # velocity; the wall's own gap is used up
-            g1 = rec[_u(lu1), V] - rec[_u(u1), V]
-            if lu1 < n:  # a grain, not the wall record
-                g1 += _low_at(_u(lu1), rec[_u(lu1), V], xref, cold)
-            if u1 < n:
-                g1 -= _low_at(_u(u1), rec[_u(u1), V], xref, cold)
+            g1 = _closing_speed(_u(lu1), _u(u1), n, rec, xref, cold)
             rec[_u(u1), H] -= g1 * (t - max(rec[_u(lu1), TL], rec[_u(u1), TL]))
         else:
             if s == 0:
@@ -646,11 +654,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
             sumv2 += nv * nv - vi * vi
             nwall += 1
             # the other slot's new closing speed, for its new time
-            gn1 = rec[_u(lu1), V] - rec[_u(u1), V]
-            if lu1 < n:
-                gn1 += _low_at(_u(lu1), rec[_u(lu1), V], xref, cold)
-            if u1 < n:
-                gn1 -= _low_at(_u(u1), rec[_u(u1), V], xref, cold)
+            gn1 = _closing_speed(_u(lu1), _u(u1), n, rec, xref, cold)
             gn2 = gn1
         else:
             rec[_u(a), TL] = t
@@ -749,11 +753,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
                     loss += nv * nv
                     sumv2 -= nv * nv
                     # the other slot's closing speed with the grain at rest
-                    gn1 = rec[_u(lu1), V] - rec[_u(u1), V]
-                    if lu1 < n:
-                        gn1 += _low_at(_u(lu1), rec[_u(lu1), V], xref, cold)
-                    if u1 < n:
-                        gn1 -= _low_at(_u(u1), rec[_u(u1), V], xref, cold)
+                    gn1 = _closing_speed(_u(lu1), _u(u1), n, rec, xref, cold)
                     gn2 = gn1
                 else:
                     m = _collide_tight(va, la, vb, lb, g, alpha, True, zg)[0]
