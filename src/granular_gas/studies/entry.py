@@ -71,8 +71,11 @@ def _job_log(path):
     handler.addFilter(lambda record: record.thread == thread)
     log.addHandler(handler)
     log.setLevel(logging.INFO)
+    cpu, wall = time.thread_time(), time.perf_counter()
     try:
         yield
+        # this thread's CPU only: the other jobs' threads share the process
+        log.info("done in %.3f CPU-s, %.3f s wall", time.thread_time() - cpu, time.perf_counter() - wall)
     except BaseException:
         log.exception("failed")
         raise
