@@ -508,7 +508,11 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
                 # ask now for the records the next bucket will read
                 r1 = (cur + 1) & mask
                 for j in range(1, rows[_u(r1), 0] + 1):
-                    prefetch_row(rec, rows[_u(r1), j])
+                    e = rows[_u(r1), j]
+                    prefetch_row(rec, e)
+                    # the event also reads its outer neighbours' records
+                    prefetch_row(rec, max(e - 2, 0))
+                    prefetch_row(rec, min(e + 1, last))
             w = 1
             lim = float(cur + 1)
             for j in range(1, k + 1):
