@@ -475,6 +475,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
     pend_row = np.empty(PENDING, dtype=np.int64)
     npend = 0
     pend_cur = cur
+    pf_cur = cur - 1  # the bucket whose successor's records were last prefetched
     overflow = False  # a flush found the spill list full
     full = False  # an event's reschedule found it full
 
@@ -504,7 +505,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
                     break  # an entry of this bucket or a later one is lost: refill first
             r = cur & mask
             k = rows[_u(r), 0]
-            if prefetch:
+            if prefetch and cur != pf_cur:
+                pf_cur = cur
                 # ask now for the records the next bucket will read
                 r1 = (cur + 1) & mask
                 for j in range(1, rows[_u(r1), 0] + 1):
