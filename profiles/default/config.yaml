@@ -10,3 +10,7 @@ quiet: [reason]
 # kernels release the GIL, so simulations still run in parallel (entry.py
 # says what is serialised and why).
 force-use-threads: true
+# Jobs are chosen greedily: the default ILP scheduler solves a linear program
+# (pulp + CBC) at every "Select jobs", about 590 times in the default study,
+# which with --cores 2 buys nothing and cost more CPU than all but the largest scenes.
+scheduler: greedy

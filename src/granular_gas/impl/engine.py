@@ -854,7 +854,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
 
         if stop:
             break
-        if full or overflow:
+        if full:  # (a flush that lost an entry has already stopped the pop)
             status = _ST_REFILL
             break
 

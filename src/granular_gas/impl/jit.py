@@ -62,11 +62,13 @@ def jit(func):
 
 
 def jit_call(func):
-    """Compile a rarely taken branch of the event loop as a real call.
+    """Compile a branch of the event loop as a real call (``inline="never"``).
 
-    Scalars in and out, so there is no reference counting to pay; kept out
-    of the loop (``inline="never"``), it leaves the common path's code and
-    registers alone.
+    For branches taken rarely (the tight-pair and wall updates) or about once
+    per bucket (flushing the pending entries): kept out of the loop, they
+    leave the common path's code and registers alone.  Scalar arguments cost
+    no reference counting; an array argument (``_flush``'s) costs it once
+    per call, not once per event.
     """
     kernel = numba.njit(inline="never", **_OPTIONS)(func)
     if CACHE and not numba.config.DISABLE_JIT:
