@@ -131,7 +131,7 @@ ensembles:
     tau_end: 100000                # a safety cap only (the runs reach tau ~ 3000-9000)
     # Ben-Naim et al.'s own regularisation and the cheapest here: collisions
     # slower than delta are elastic.  At t omega0 = 10^4 the rms velocity is
-    # still ~2 delta; the paired variant delta = 3e-3 (beyond.late.variants)
+    # still ~2 delta; the paired variant delta = 3e-3 (workflow/presets/checks.yaml)
     # checks that the exponent does not depend on it.
     regularization: cutoff
     delta: 1.0e-2
@@ -268,8 +268,10 @@ beyond:
   chaos: chaos
   late:
     ensemble: late
-    variants:                      # paired by seed with the ensemble's runs (same seed stream)
-      - {regularization: cutoff, value: 3.0e-3, alpha: [0.9]}
+    # paired variants (same seed stream): the delta = 3e-3 check costs about
+    # 200 CPU-s, a third of the default study, so it lives in
+    # workflow/presets/checks.yaml
+    variants: []
     decades: 2.0                   # fit T ~ t^-beta over the last two decades of t before t_end
     min_haff_times: 10.0           # ... which must start after 10 Haff times (else flagged)
     gap_fraction: 0.1              # clusters: separated by gaps > 0.1 L/n
