@@ -111,6 +111,8 @@ def main():
         tree_args += ["--quick"] if args.quick else []
         tree_args += ["--no-big"] if args.no_big else []
         tree_args += ["--big-events", str(args.big_events)] if args.big_events else []
+        # the tree comparison's own results next to this script's: NAME.json -> NAME-tree.json
+        tree_args += ["--json", os.path.splitext(args.json)[0] + "-tree.json"] if args.json else []
         print("== against the tournament tree (bench/bench_tree.py)", flush=True)
         subprocess.run(tree_args, check=True)
         print()

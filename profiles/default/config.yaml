@@ -14,3 +14,11 @@ force-use-threads: true
 # (pulp + CBC) at every "Select jobs", about 590 times in the default study,
 # which with --cores 2 buys nothing and cost more CPU than all but the largest scenes.
 scheduler: greedy
+# Snakemake's job rate limiter (default 100 jobs per 1 s) schedules a 1-s timer
+# at every pass of its scheduling loop, and each timer's pass schedules
+# another: by the end of the default study hundreds of timers wake the loop
+# every second (85,000 timer threads in one run, most of Snakemake's own CPU).
+# A 5-s span makes that five times rarer (the limit stays 200 jobs a second);
+# the price is up to 5 s at the end, where Snakemake waits for its last timers.
+# Measured on the default study from scratch: 610 CPU-s with 1 s, 505 with 10 s.
+max-jobs-per-timespan: 1000/5s

@@ -110,7 +110,13 @@ def _late_variants():
     model = ens.get("regularization", "none")
     own = {"tc": ens.get("t_c"), "cutoff": ens.get("delta")}.get(model)
     out = [(model, float(own) if own is not None else float("nan"), spec["ensemble"])]
-    for v in spec.get("variants", []):
+    for i, v in enumerate(spec.get("variants", [])):
+        lacking = [a for a in v["alpha"] if float(a) not in {float(x) for x in ens["alpha"]}]
+        if lacking:
+            raise WorkflowError(
+                f"config: beyond.late.variants[{i}].alpha {lacking} is not among ensembles.{spec['ensemble']}.alpha "
+                f"{ens['alpha']}: a variant is paired by seed with the scene's own runs at its alpha"
+            )
         name = derive_ensemble(spec["ensemble"], v["regularization"], v["value"])
         config["ensembles"][name]["alpha"] = [float(a) for a in v["alpha"]]
         out.append((v["regularization"], float(v["value"]), name))
