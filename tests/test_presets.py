@@ -2,7 +2,6 @@
 removes only what it says (dry runs from scratch, no job is run)."""
 
 import re
-import shutil
 import subprocess
 import sys
 
@@ -43,12 +42,31 @@ def test_checks_preset_adds_only_the_late_delta_check_runs(wd):
     assert with_checks == default  # no other job added or removed
 
 
+def refused(wd, *configfiles):
+    """The text of a dry run with these config files, which must fail before any job is planned."""
+    # one --configfile with several files: a repeated --configfile keeps only the last
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-n", "--configfile", *configfiles]
+    proc = subprocess.run(cmd, cwd=wd, env=workflow_env(wd), capture_output=True, text=True, timeout=300)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "Job stats" not in text, text[-2000:]
+    return text
+
+
 def test_a_late_variant_at_an_alpha_the_scene_lacks_is_refused(wd):
     bad = {"beyond": {"late": {"variants": [{"regularization": "cutoff", "value": 0.003, "alpha": [0.8]}]}}}
     (wd / "bad.yaml").write_text(yaml.safe_dump(bad))
-    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "-n", "--configfile", "bad.yaml"]
-    proc = subprocess.run(cmd, cwd=wd, env=workflow_env(wd), capture_output=True, text=True, timeout=300)
-    text = proc.stdout + proc.stderr
-    assert proc.returncode != 0
-    assert "beyond.late.variants" in text and "0.8" in text and "ensembles.late.alpha" in text
-    assert not (wd / "results" / "runs").exists()  # refused before any job
+    text = refused(wd, "bad.yaml")
+    assert "beyond.late.variants[0].alpha [0.8]" in text and "ensembles.late.alpha" in text
+
+
+def test_a_late_variant_equal_to_the_scene_is_refused(wd):
+    # it would be the scene's own ensemble, whose alpha list the variant's would replace
+    same = {"beyond": {"late": {"variants": [{"regularization": "cutoff", "value": 0.01, "alpha": [0.9]}]}}}
+    (wd / "same.yaml").write_text(yaml.safe_dump(same))
+    assert "is the scene's own setting" in refused(wd, "same.yaml")
+
+
+def test_checks_preset_after_the_quick_one_is_refused_by_name(wd):
+    # quick.yaml's late scene has other alphas: the check would have nothing to pair with
+    text = refused(wd, "quick.yaml", "workflow/presets/checks.yaml")
+    assert "beyond.late.variants[0].alpha [0.9]" in text

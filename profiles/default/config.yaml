@@ -18,7 +18,10 @@ scheduler: greedy
 # at every pass of its scheduling loop, and each timer's pass schedules
 # another: by the end of the default study hundreds of timers wake the loop
 # every second (85,000 timer threads in one run, most of Snakemake's own CPU).
-# A 5-s span makes that five times rarer (the limit stays 200 jobs a second);
-# the price is up to 5 s at the end, where Snakemake waits for its last timers.
-# Measured on the default study from scratch: 610 CPU-s with 1 s, 505 with 10 s.
+# A 5-s span makes that five times rarer (the limit: 1000 jobs per 5 s, 200 a
+# second on average); the price is up to 5 s at the end, where Snakemake
+# waits for its last timers.  Measured on the default study from scratch:
+# Snakemake's own CPU (outside the jobs) 76 CPU-s with 1 s, 27 with 5 s.
+# These keys override a user profile's (--profile profiles/slurm too); give
+# --scheduler or --max-jobs-per-timespan on the command line to change them.
 max-jobs-per-timespan: 1000/5s

@@ -1,5 +1,7 @@
 # Snakemake profile for a SLURM cluster (snakemake-executor-plugin-slurm):
 #   snakemake --profile profiles/slurm
+# The workflow profile (profiles/default) applies as well, and its keys win
+# over these (scheduler, max-jobs-per-timespan, ...; the command line wins over both).
 # Point it at your cluster by editing default-resources below (or pass
 # --default-resources slurm_partition=P slurm_account=A on the command line).
 executor: slurm

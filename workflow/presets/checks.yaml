@@ -4,7 +4,10 @@
 # Same outdir as the default: only the checks' own runs are added (and the
 # studies that read them rerun); a later default run drops their rows again.
 # Values here replace those of config.yaml key by key (nested keys merge,
-# lists are replaced).
+# lists are replaced).  For the default study only: quick.yaml has its own
+# small delta check.  Several files go after one --configfile (a repeated
+# --configfile keeps only the last); there the later file wins, and after
+# quick.yaml this preset is refused (its alpha is not in quick's late scene).
 publish: false                     # the README's block comes from the default run
 beyond:
   late:

@@ -118,6 +118,11 @@ def _late_variants():
                 f"{ens['alpha']}: a variant is paired by seed with the scene's own runs at its alpha"
             )
         name = derive_ensemble(spec["ensemble"], v["regularization"], v["value"])
+        if name == spec["ensemble"]:
+            raise WorkflowError(
+                f"config: beyond.late.variants[{i}] ({v['regularization']} {v['value']}) is the scene's own "
+                f"setting: a variant must differ from ensembles.{spec['ensemble']}"
+            )
         config["ensembles"][name]["alpha"] = [float(a) for a in v["alpha"]]
         out.append((v["regularization"], float(v["value"]), name))
     return out
