@@ -148,3 +148,24 @@ def test_figure_7_with_twelve_tau_has_a_clean_layout(quick_tables, tmp_path):
     tables = quick_tables("velocity")
     tables["distributions"] = many_taus(tables["distributions"])
     assert_clean("velocity", tables, tmp_path)
+
+
+def test_figure_6_draws_every_positive_gap_where_it_is(tmp_path):
+    """Gaps are resolved far below 1e-12 L/n: none is clipped; only touching pairs sit on the marker row."""
+    from granular_gas.plots import figures
+
+    n = 60
+    gaps = np.ones(n)
+    gaps[10:20] = np.logspace(-20, -5, 10)  # a cluster, L/n = 1
+    gaps[25] = 0.0  # two grains touching
+    snapshot = pd.DataFrame({"x": np.cumsum(gaps), "v": np.linspace(-1, 1, n), "gap_right": gaps, "tau": 10.0})
+    table = pd.DataFrame({"first_grain": [10], "last_grain": [20]})
+    with kept() as figs:
+        figures.clusters(snapshot, table, {"length": float(n), "alpha": 0.9}, [tmp_path / "fig6.png"], "a note")
+    top = figs[0].axes[0]
+    lines = [line for line in top.lines if line.get_marker() not in ("None", None, "")]
+    dots = np.concatenate([line.get_ydata() for line in lines if line.get_marker() == "."])
+    marks = np.concatenate([line.get_ydata() for line in lines if line.get_marker() == "v"])
+    assert np.isclose(dots.min(), 1e-20, rtol=1e-12) and len(dots) == n - 2  # every positive gap, at its value
+    assert len(marks) == 1 and marks[0] < 1e-20  # the touching pair, below the smallest gap
+    assert top.get_ylim()[0] < marks[0]

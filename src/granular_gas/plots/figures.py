@@ -178,12 +178,17 @@ def clusters(snapshot, table, run, outputs, regularization_note, style=None):
     idx = np.arange(n)
     mean_gap = float(run["length"]) / n
     rel = gap / mean_gap
-    floor = 1e-12  # gaps inside a cluster can be as small as round-off; show them at a floor
-    below = rel < floor
-    top.semilogy(idx[:-1][~below] + 0.5, rel[~below], ".", ms=1.6, color="0.2", zorder=3)
-    if below.any():
-        top.semilogy(idx[:-1][below] + 0.5, np.full(below.sum(), floor), "v", ms=2.5, color="tab:red", zorder=3,
-                     label=f"gap < {floor:g} L/n\n({below.sum()} gaps, drawn at {floor:g})")
+    # gaps are kept with relative precision, so every positive gap is drawn
+    # where it is (inside a cluster down to 1e-20 L/n); only touching grains
+    # (gap 0, or below 0 by round-off) sit on a marker row a decade below
+    touching = ~(rel > 0.0)
+    smallest = float(rel[~touching].min()) if (~touching).any() else 1.0
+    floor = 10.0 ** (math.floor(math.log10(min(smallest, 1e-3))) - 1)
+    top.semilogy(idx[:-1][~touching] + 0.5, rel[~touching], ".", ms=1.6, color="0.2", zorder=3)
+    if touching.any():
+        k = int(touching.sum())
+        top.semilogy(idx[:-1][touching] + 0.5, np.full(k, floor), "v", ms=2.5, color="tab:red", zorder=3,
+                     label=f"touching (gap 0)\n({k} pair{'' if k == 1 else 's'}, drawn at {floor:g})")
     top.set_ylim(floor / 3, max(10.0, float(np.nanmax(rel)) * 3))
     top.set_ylabel("gap / (L/n)")
     bottom.plot(idx, v / math.sqrt(np.mean(v**2)), ".", ms=1.6, color="0.2", zorder=3)
