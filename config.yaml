@@ -1,5 +1,5 @@
 # The default study: every figure of the paper, with n far beyond it.
-# Each key is documented (meaning, default) in workflow/schemas/config.schema.yaml,
+# Each key is documented (meaning, default) in src/granular_gas/config.schema.yaml,
 # which is checked before any job runs.  Lighter variant: workflow/presets/quick.yaml.
 
 outdir: results

@@ -8,7 +8,6 @@ of the default run's (7 n, 6 alpha) for figures 2-5, where curves and series
 crowd most.
 """
 
-import ast
 import contextlib
 
 import matplotlib.pyplot as plt
@@ -16,22 +15,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT
 from granular_gas import studies
 from granular_gas.plots import checks, style
 from granular_gas.studies.tables import read_csv
 
 
-def smk_dict(name, path=ROOT / "workflow" / "rules" / "common.smk"):
-    """A literal dict of common.smk (TABLES, FIGURES): where each study's files live."""
-    lines = path.read_text().splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith(f"{name} = {{"))
-    end = next(i for i in range(start, len(lines)) if lines[i] == "}")
-    return ast.literal_eval("\n".join(lines[start: end + 1]).split("=", 1)[1])
-
-
-TABLES = smk_dict("TABLES")
-FIGURES = smk_dict("FIGURES")
+TABLES = studies.TABLES
+FIGURES = studies.FIGURES
 
 
 @contextlib.contextmanager

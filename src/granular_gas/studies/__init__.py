@@ -30,6 +30,51 @@ from ..workflow import ENGINE_FILES
 # README order
 STUDIES = ("haff", "calibration", "clusters", "velocity", "k_windows", "chaos", "late", "shape", "regularization", "resolution", "stiff", "numerics", "cost")
 
+# Where each study's outputs live; the workflow's rules are made from these.
+# table name -> file (tables/<file>.csv); the study's compute returns these names
+TABLES = {
+    "haff": {
+        "fits": "haff_fits", "k_model": "k_model", "k_residuals": "k_model_residuals", "k_growth": "k_growth",
+        "k_old": "k_vs_n", "variance_model": "variance_model", "curves": "temperature_curves", "onsets": "collapse_onsets",
+    },
+    "calibration": {"calibration": "error_calibration", "numbers": "error_calibration_replicates"},
+    "clusters": {"clusters": "clusters", "snapshot": "cluster_snapshot", "runs": "cluster_runs"},
+    "velocity": {"distributions": "velocity_distributions", "moments": "velocity_moments", "runs": "velocity_runs"},
+    "k_windows": {"k": "k_windows"},
+    "chaos": {"rates": "chaos_rates", "prediction": "chaos_prediction", "onsets": "chaos_onsets"},
+    "late": {"exponents": "late_exponent", "curves": "late_curves", "clusters": "late_clusters", "profile": "late_profile"},
+    "shape": {"shape": "velocity_shape", "distributions": "velocity_shape_distributions"},
+    "regularization": {
+        "convergence": "regularization_convergence", "paired": "regularization_paired",
+        "curves": "regularization_curves", "sizes": "regularization_cluster_sizes",
+    },
+    "resolution": {"resolution": "resolution"},
+    "stiff": {"cases": "stiff_cases"},
+    "numerics": {"error": "numerics_error"},
+    "cost": {"gamma": "gamma_error_vs_cost", "soonest": "soonest"},
+}
+# figure key (the study's plot) -> (file under figures/, caption under workflow/report/, report category)
+FIGURES = {
+    "haff": {
+        "fig2": ("fig2_temperature", "fig2.rst", "Figures"),
+        "fig3": ("fig3_log_temperature", "fig3.rst", "Figures"),
+        "fig4": ("fig4_haff_fit", "fig4.rst", "Figures"),
+        "fig5": ("fig5_k_vs_n", "fig5.rst", "Figures"),
+    },
+    "calibration": {"error_calibration": ("error_calibration", "calibration.rst", "Accuracy")},
+    "clusters": {"fig6": ("fig6_clusters", "fig6.rst", "Figures")},
+    "velocity": {"fig7": ("fig7_velocity_distributions", "fig7.rst", "Figures")},
+    "k_windows": {"k_windows": ("k_windows", "k_windows.rst", "Beyond the paper")},
+    "chaos": {"molecular_chaos": ("molecular_chaos", "chaos.rst", "Beyond the paper")},
+    "late": {"late_regime": ("late_regime", "late_regime.rst", "Beyond the paper")},
+    "shape": {"velocity_shape": ("velocity_shape", "velocity_shape.rst", "Beyond the paper")},
+    "regularization": {"regularization_convergence": ("regularization_convergence", "regularization.rst", "Accuracy")},
+    "resolution": {"resolution": ("resolution", "resolution.rst", "Accuracy")},
+    "stiff": {"stiff_cases": ("stiff_cases", "stiff_cases.rst", "Accuracy")},
+    "numerics": {"numerics_error": ("numerics_error", "numerics.rst", "Accuracy")},
+    "cost": {"error_vs_cost": ("error_vs_cost", "error_vs_cpu.rst", "Accuracy")},
+}
+
 # the top-level functions of a study that belong to one step only; all else is shared by every step
 STEP_FUNCTIONS = {"summarise": "summarise", "render": "render", "plot": "plot"}
 # package sources that each step depends on besides its study module and what

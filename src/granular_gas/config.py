@@ -1,0 +1,292 @@
+"""The workflow's configuration: checked and expanded before any job, as pure functions.
+
+:func:`expand` takes the config as Snakemake read it (``config.yaml`` and any
+``--configfile``/``--config``) and returns the config every rule reads:
+checked against the schema (``config.schema.yaml`` beside this file, the one
+home of every key's meaning, default and pattern), defaults filled in, each
+ensemble's seed stream named, the ensembles derived from a scene (its
+regularisation variants) added, and every run's parameters put through the
+engine's own validation.  A bad value raises :class:`ConfigError` naming the
+config key and what it must be.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+import pathlib
+import re
+
+from . import workflow as gw
+from .params import ParameterError, RunParameters
+
+SCHEMA_PATH = pathlib.Path(__file__).with_name("config.schema.yaml")
+# the most tau values of one recorded grid (each job's params hold its grids)
+MAX_GRID = 100_000
+# the most seeds of one (n, alpha) point: planning lists every run
+MAX_SEEDS = 10_000
+
+
+class ConfigError(ValueError):
+    """A config value the workflow cannot run; the message names its key."""
+
+
+@functools.lru_cache(maxsize=1)
+def schema():
+    import yaml
+
+    return yaml.safe_load(SCHEMA_PATH.read_text())
+
+
+def _pattern(text):
+    return text.removeprefix("^").removesuffix("$")
+
+
+def name_pattern():
+    """What an ensemble name may be (a folder under runs/), from the schema."""
+    return _pattern(schema()["properties"]["ensembles"]["propertyNames"]["pattern"])
+
+
+def outdir_pattern():
+    return _pattern(schema()["properties"]["outdir"]["pattern"])
+
+
+def _key(path):
+    """``ensembles.haff.alpha[1]`` from a jsonschema error path."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(top level)"
+
+
+def _check_names(config):
+    """Ensemble names and outdir, before the schema (whose messages are vaguer)."""
+    outdir = config.get("outdir")
+    if isinstance(outdir, str) and not re.fullmatch(outdir_pattern(), outdir):
+        raise ConfigError(
+            f"config: outdir must be a relative path inside the working directory (letters, digits, _ . + -, "
+            f"components separated by /, none empty, '.' or '..', no trailing /) or an absolute path; got {outdir!r}"
+        )
+    ensembles = config.get("ensembles")
+    for name in ensembles if isinstance(ensembles, dict) else ():
+        if not re.fullmatch(name_pattern(), str(name)):
+            raise ConfigError(
+                f"config: ensemble names must match {name_pattern()} (letters, digits, _ . + -, not starting with . "
+                f"or -; they are folder names under runs/); got {name!r}"
+            )
+
+
+def validate(config):
+    """Check ``config`` against the schema, filling in its defaults (in place).
+
+    The same as Snakemake's ``validate(config, schema)`` (jsonschema's
+    Draft 2020-12 with defaults set from each ``properties``), with the
+    message naming the config key.
+    """
+    from jsonschema import Draft202012Validator, validators
+    from jsonschema.exceptions import best_match
+
+    properties = Draft202012Validator.VALIDATORS["properties"]
+
+    def set_defaults(validator, props, instance, subschema):
+        if isinstance(instance, dict):
+            for name, sub in props.items():
+                if "default" in sub:
+                    instance.setdefault(name, copy.deepcopy(sub["default"]))
+        yield from properties(validator, props, instance, subschema)
+
+    Validator = validators.extend(Draft202012Validator, {"properties": set_defaults})
+    error = best_match(Validator(schema()).iter_errors(config))
+    if error is not None:
+        raise ConfigError(f"config: {_key(error.absolute_path)}: {error.message}")
+    return config
+
+
+# -- ensembles derived from a scene ---------------------------------------------
+REGULARIZATION_KEY = {"tc": "t_c", "cutoff": "delta"}
+
+
+def derived_name(scene, model, value):
+    return f"{scene}-{model}-{gw.fmt(value)}"
+
+
+def _derive(config, scene, model, value, seeds=None):
+    """(name, ensemble) of ``scene`` with regularisation ``model`` at ``value``.
+
+    A variant equal to the scene's own setting is the scene itself (its runs
+    are reused; the ensemble returned is None).  Its seed stream is the
+    scene's: the variant's runs start from the same states (paired).
+    """
+    if scene not in config["ensembles"]:
+        raise ConfigError(f"config: {scene!r} is not an ensemble")
+    base = config["ensembles"][scene]
+    key = REGULARIZATION_KEY[model]
+    if base.get("regularization") == model and float(base.get(key)) == float(value):
+        return scene, None
+    derived = {k: v for k, v in base.items() if k not in ("t_c", "delta", "description")}
+    derived.update({"regularization": model, key: float(value), "description": f"{scene} with {key} = {value:g}"})
+    if seeds is not None:
+        derived.update({"min_seeds": seeds, "grains_per_point": 1})
+    return derived_name(scene, model, value), derived
+
+
+def regularization_variants(config):
+    """[(scene, model, value, ensemble name)] of the regularisation study."""
+    study = config.get("regularization_study")
+    if not study:
+        return []
+    return [
+        (scene, model, float(value), _derive(config, scene, model, value, study["seeds"])[0])
+        for scene in study["scenes"]
+        for model in ("tc", "cutoff")
+        for value in study[model]
+    ]
+
+
+def late_variants(config):
+    """[(regularization, value, ensemble name)] of the late-time scene: its own
+    ensemble first (value NaN without regularisation), then each variant."""
+    spec = config.get("beyond", {}).get("late")
+    if not spec:
+        return []
+    ens = config["ensembles"][spec["ensemble"]]
+    model = ens.get("regularization", "none")
+    own = ens.get(REGULARIZATION_KEY.get(model, ""))
+    out = [(model, float(own) if own is not None else float("nan"), spec["ensemble"])]
+    for v in spec.get("variants", []):
+        out.append((v["regularization"], float(v["value"]), derived_name(spec["ensemble"], v["regularization"], v["value"])))
+    return out
+
+
+def _derived_ensembles(config):
+    """{name: ensemble} of every ensemble derived from a scene, in the order the workflow lists them."""
+    out = {}
+    study = config.get("regularization_study")
+    for scene in (study or {}).get("scenes", []):
+        for model in ("tc", "cutoff"):
+            for value in study[model]:
+                name, ens = _derive(config, scene, model, value, study["seeds"])
+                if ens is not None:
+                    out[name] = ens
+    spec = config.get("beyond", {}).get("late")
+    if spec:
+        scene = spec["ensemble"]
+        if scene not in config["ensembles"]:
+            raise ConfigError(f"config: beyond.late.ensemble must name an ensemble; got {scene!r}")
+        ens = config["ensembles"][scene]
+        for i, v in enumerate(spec.get("variants", [])):
+            lacking = [a for a in v["alpha"] if float(a) not in {float(x) for x in ens["alpha"]}]
+            if lacking:
+                raise ConfigError(
+                    f"config: beyond.late.variants[{i}].alpha {lacking} is not among ensembles.{scene}.alpha "
+                    f"{ens['alpha']}: a variant is paired by seed with the scene's own runs at its alpha"
+                )
+            name, derived = _derive(config, scene, v["regularization"], v["value"])
+            if derived is None:
+                raise ConfigError(
+                    f"config: beyond.late.variants[{i}] ({v['regularization']} {v['value']}) is the scene's own "
+                    f"setting: a variant must differ from ensembles.{scene}"
+                )
+            out[name] = {**derived, "alpha": [float(a) for a in v["alpha"]]}
+    return out
+
+
+# -- what the schema cannot say ---------------------------------------------------
+def _check_references(config):
+    names = set(config["ensembles"])
+
+    def ens(key, name):
+        if name not in names:
+            raise ConfigError(f"config: {key} must name an ensemble ({', '.join(sorted(names))}); got {name!r}")
+        return config["ensembles"][name]
+
+    fig = config["figures"]
+    haff = ens("haff_fit.ensemble", config["haff_fit"]["ensemble"])
+    t = fig["temperature"]
+    temperature = ens("figures.temperature.ensemble", t["ensemble"])
+    c = fig["clusters"]
+    clusters = ens("figures.clusters.ensemble", c["ensemble"])
+    velocity = ens("figures.velocity.ensemble", fig["velocity"]["ensemble"])
+    if t["n"] not in temperature["n"]:
+        raise ConfigError(f"config: figures.temperature.n must be one of ensembles.{t['ensemble']}.n {temperature['n']}; got {t['n']}")
+    if "snapshot" not in clusters.get("record", {}):
+        raise ConfigError(f"config: ensembles.{c['ensemble']}.record.snapshot must be set for figure 6")
+    if c["seed"] not in gw.seeds_for(clusters, clusters["n"][0]):
+        raise ConfigError(f"config: figures.clusters.seed must be one of the ensemble's seeds; got {c['seed']}")
+    if "histogram" not in velocity.get("record", {}):
+        raise ConfigError("config: the figure-7 ensemble must record histograms (record.histogram)")
+    if "temperature" not in haff.get("record", {}):
+        raise ConfigError("config: the Haff-fit ensemble must record the temperature (record.temperature)")
+
+
+def _check_ensemble(name, ens):
+    # a setting of another regularisation would be silently ignored
+    for key, model in (("t_c", "tc"), ("delta", "cutoff")):
+        if ens.get(key) is not None and ens.get("regularization", "none") != model:
+            raise ConfigError(
+                f"config: ensembles.{name}.{key} must be left out unless regularization: {model} "
+                f"(it is {ens.get('regularization', 'none')!r}, so {key} would be ignored); got {ens[key]!r}"
+            )
+    for n in ens["n"]:
+        count = max(int(ens["min_seeds"]), -(-int(ens["grains_per_point"]) // int(n)))  # as gw.seeds_for
+        if count > MAX_SEEDS:
+            raise ConfigError(
+                f"config: ensembles.{name} must have at most {MAX_SEEDS:,} seeds per (n, alpha) point "
+                f"(min_seeds, or grains_per_point / n); got {count:,} at n = {n}"
+            )
+    _check_grids(name, ens)
+    # every run's parameters, through the engine's own validation
+    for n, alpha in gw.points(ens):
+        try:
+            if ens.get("haff_times") is not None and alpha == 1.0:
+                raise ParameterError("alpha must be < 1 with haff_times (give tau_end instead)")
+            RunParameters(**gw.run_parameters(ens, n, alpha, 0))
+        except (ParameterError, ValueError) as err:
+            raise ConfigError(f"config: ensembles.{name} (n={n}, alpha={alpha}): {err}") from None
+
+
+def _check_grids(name, ens):
+    """Recorded grids small enough to plan (before any list of them is built)."""
+    ends = [gw.tau_end(ens, a) for a in ens["alpha"] if ens.get("tau_end") is not None or a < 1]
+    end = max((e for e in ends if e is not None), default=0.0)
+    for kind, spec in (ens.get("record") or {}).items():
+        if kind in ("histogram_bins", "histogram_range") or spec is None:
+            continue
+        if isinstance(spec, dict):
+            count = spec.get("points") or spec.get("log_points") or len(spec.get("haff", ()))
+            if "step" in spec:
+                count = end / float(spec["step"]) + 1
+        else:
+            count = len(spec)
+        if count > MAX_GRID:
+            raise ConfigError(
+                f"config: ensembles.{name}.record.{kind} must have at most {MAX_GRID:,} points "
+                f"(every job carries its grids; more makes planning slow); got {count:,.0f}"
+            )
+
+
+def expand(config):
+    """The checked, expanded config (a new dict; ``config`` is left alone).
+
+    Raises :class:`ConfigError` for the first bad value, before any job.
+    """
+    config = copy.deepcopy(dict(config))
+    _check_names(config)
+    validate(config)
+    # each ensemble draws its seeds from a stream of its own name unless it says otherwise
+    for name, ens in config["ensembles"].items():
+        ens.setdefault("seed_stream", name)
+    derived = _derived_ensembles(config)
+    # a user ensemble of a derived name would be silently replaced (one that
+    # equals the derived one is that ensemble: expanding twice is harmless)
+    clash = sorted(name for name in set(derived) & set(config["ensembles"]) if config["ensembles"][name] != derived[name])
+    if clash:
+        raise ConfigError(
+            f"config: ensembles.{clash[0]} has the name of an ensemble the workflow derives from a scene "
+            f"(<scene>-<tc|cutoff>-<value>, for regularization_study or beyond.late.variants): choose another name"
+        )
+    config["ensembles"].update(derived)
+    _check_references(config)
+    for name, ens in config["ensembles"].items():
+        _check_ensemble(name, ens)
+    return config
