@@ -1,3 +1,4 @@
+import contextlib
 import os
 import pathlib
 import re
@@ -23,9 +24,29 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="session", autouse=True)
-def _compile_once():
-    """Compile the kernels once per session, so no test pays the JIT alone."""
-    gg.warm_up()
+def _compile_once(tmp_path_factory):
+    """Compile the kernels once per test run, so no test pays the JIT alone.
+
+    numba's cache (the package's __pycache__, or NUMBA_CACHE_DIR) is shared by
+    every process of the run: pytest-xdist's workers, the CLI and workflow
+    subprocesses, and the workflow copies (copy_workflow).  The first worker
+    compiles under a lock, the others then load the cache; two processes
+    writing one cache entry at once can corrupt it (numba issues 4807, 10128).
+    """
+    import fcntl
+
+    lock = tmp_path_factory.getbasetemp().parent / "granular-gas-compile.lock"
+    with open(lock, "w") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        gg.warm_up()
+
+
+def pytest_collection_modifyitems(config, items):
+    # the end-to-end tests share one quick run of the workflow (quick_workflow):
+    # under pytest-xdist they all go to one worker (--dist loadgroup)
+    for item in items:
+        if item.get_closest_marker("workflow") or item.get_closest_marker("slurm"):
+            item.add_marker(pytest.mark.xdist_group("workflow"))
 
 
 def three_grain_collisions(alpha, v=(1, 0, -1), left_first=True, limit=100_000):
@@ -80,10 +101,26 @@ def copy_workflow(dst):
         shutil.copy(ROOT / name, dst / name)
     shutil.copytree(ROOT / "workflow", dst / "workflow")
     shutil.copytree(ROOT / "profiles", dst / "profiles")
-    shutil.copytree(ROOT / "src", dst / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    # __pycache__ comes along: numba's cache of the kernels compiled by this
+    # session (_compile_once) is valid in the copy, as copytree keeps every
+    # source's mtime and size (numba's staleness check), so no workflow copy
+    # compiles the kernels again; an edited kernel source still recompiles
+    shutil.copytree(ROOT / "src", dst / "src", ignore=shutil.ignore_patterns("*.egg-info"))
     quick = yaml.safe_load((ROOT / "workflow/presets/quick.yaml").read_text())
     quick["outdir"] = "out"
     (dst / "quick.yaml").write_text(yaml.safe_dump(quick))
+
+
+@contextlib.contextmanager
+def restored(path):
+    """``path`` put back byte for byte, with its times, however the block ends
+    (a source's mtime is part of numba's cache key: a kept mtime keeps the cache)."""
+    data, st = path.read_bytes(), path.stat()
+    try:
+        yield path
+    finally:
+        path.write_bytes(data)
+        os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
 
 
 def workflow_env(wd, extra=None):

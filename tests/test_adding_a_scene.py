@@ -31,12 +31,20 @@ def jobs(proc):
 
 
 @pytest.fixture(scope="module")
-def scratch(quick_workflow, tmp_path_factory):
-    """A copy of the finished quick workflow (results, metadata, numba cache) with the page's file."""
+def scene(quick_workflow, tmp_path_factory):
+    """The page done step by step on a copy of the finished quick workflow (results,
+    metadata, numba cache): what each step planned or changed, for the tests to check."""
     wd = tmp_path_factory.mktemp("scene") / "wf"
     shutil.copytree(quick_workflow, wd, symlinks=True, ignore=shutil.ignore_patterns("report*.html"))
     (wd / "my-scene.yaml").write_text(page_blocks("yaml")[0])
-    return wd
+    figures = ("fig2_temperature.png", "fig6_clusters.png")
+    steps = {"wd": wd, "before": {f: (wd / "out" / "figures" / f).stat().st_mtime_ns for f in figures}}
+    steps["dry run"] = jobs(snakemake(wd, "--configfile", "quick.yaml", "my-scene.yaml", "-n"))
+    snakemake(wd, "--configfile", "quick.yaml", "my-scene.yaml")
+    steps["after"] = {f: (wd / "out" / "figures" / f).stat().st_mtime_ns for f in figures}
+    steps["second dry run"] = jobs(snakemake(wd, "--configfile", "quick.yaml", "my-scene.yaml", "-n"))
+    steps["way back"] = jobs(snakemake(wd, "-n"))
+    return steps
 
 
 def test_the_page_shows_the_commands_the_test_runs():
@@ -46,15 +54,15 @@ def test_the_page_shows_the_commands_the_test_runs():
     assert "--configfile workflow/presets/quick.yaml my-scene.yaml --report" in commands
 
 
-def test_the_scene_file_is_what_the_page_says(scratch):
-    scene = yaml.safe_load((scratch / "my-scene.yaml").read_text())
+def test_the_scene_file_is_what_the_page_says():
+    scene = yaml.safe_load(page_blocks("yaml")[0])
     assert scene["haff_fit"]["ensemble"] == "haff_dense" == scene["figures"]["temperature"]["ensemble"]
     assert scene["ensembles"]["haff_dense"]["alpha"] == [0.85, 0.9, 0.93, 0.96]
 
 
-def test_dry_run_plans_only_the_new_ensemble_and_the_haff_scene(scratch):
-    planned = jobs(snakemake(scratch, "--configfile", "quick.yaml", "my-scene.yaml", "-n"))
-    ens = yaml.safe_load((scratch / "my-scene.yaml").read_text())["ensembles"]["haff_dense"]
+def test_dry_run_plans_only_the_new_ensemble_and_the_haff_scene(scene):
+    planned = scene["dry run"]
+    ens = yaml.safe_load(page_blocks("yaml")[0])["ensembles"]["haff_dense"]
     points = len(ens["alpha"]) * len(ens["n"])
     assert planned.get("simulate") == points * 2, planned  # 2 seeds per (n, alpha), as the page says
     assert planned.get("series") == points, planned
@@ -64,21 +72,19 @@ def test_dry_run_plans_only_the_new_ensemble_and_the_haff_scene(scratch):
     assert not {f"{s}_figures" for s in OTHER_SCENES} & set(planned), planned
 
 
-def test_real_run_redraws_figures_2_to_5_from_the_new_alphas(scratch):
-    before = {f: (scratch / "out" / "figures" / f).stat().st_mtime_ns for f in ("fig2_temperature.png", "fig6_clusters.png")}
-    snakemake(scratch, "--configfile", "quick.yaml", "my-scene.yaml")
-    curves = read_csv(scratch / "out" / "tables" / "temperature_curves.csv")
+def test_real_run_redraws_figures_2_to_5_from_the_new_alphas(scene):
+    wd = scene["wd"]
+    curves = read_csv(wd / "out" / "tables" / "temperature_curves.csv")
     assert sorted(curves["alpha"].unique()) == [0.85, 0.9, 0.93, 0.96]
-    assert sorted(read_csv(scratch / "out" / "tables" / "haff_fits.csv")["alpha"].unique()) == [0.85, 0.9, 0.93, 0.96]
-    assert len(list((scratch / "out" / "runs" / "haff_dense").rglob("*.nc"))) == 8
-    assert (scratch / "out" / "figures" / "fig2_temperature.png").stat().st_mtime_ns > before["fig2_temperature.png"]
-    assert (scratch / "out" / "figures" / "fig6_clusters.png").stat().st_mtime_ns == before["fig6_clusters.png"]
-    # a second run with the same files does nothing
-    assert jobs(snakemake(scratch, "--configfile", "quick.yaml", "my-scene.yaml", "-n")) == {}
+    assert sorted(read_csv(wd / "out" / "tables" / "haff_fits.csv")["alpha"].unique()) == [0.85, 0.9, 0.93, 0.96]
+    assert len(list((wd / "out" / "runs" / "haff_dense").rglob("*.nc"))) == 8
+    assert scene["after"]["fig2_temperature.png"] > scene["before"]["fig2_temperature.png"]
+    assert scene["after"]["fig6_clusters.png"] == scene["before"]["fig6_clusters.png"]
+    assert scene["second dry run"] == {}  # a second run with the same files does nothing
 
 
-def test_going_back_reruns_no_simulation(scratch):
-    planned = jobs(snakemake(scratch, "-n"))
+def test_going_back_reruns_no_simulation(scene):
+    planned = scene["way back"]
     assert planned.get("haff") == 1 and planned.get("haff_figures") == 1, planned
     assert not SIMULATION_RULES & set(planned), planned
     assert not OTHER_SCENES & set(planned), planned

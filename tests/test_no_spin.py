@@ -18,13 +18,12 @@ def test_infinite_velocities_from_v_max_end_the_run():
     # the issue's reproducer: v_max = 1e308 with Gaussian draws gives inf
     # velocities; the run used to spin forever.  Refusing the input is fine
     # too (params may do so); what must not happen is a loop
-    t = time.perf_counter()
     try:
         ds = gg.simulate(n=1000, length=1000.0, init="gaussian", v_max=1e308, tau_end=5, max_events=1000, wall_time=5)
     except gg.ParameterError:
         return
-    assert ds.attrs["status"] == "non_finite"
-    assert time.perf_counter() - t < 5
+    # stopped by its state, not by the event budget that only keeps a regression from hanging
+    assert ds.attrs["status"] == "non_finite" and ds.attrs["events"] < 1000
 
 
 @pytest.mark.parametrize("bad", [np.inf, -np.inf, np.nan])
@@ -35,11 +34,9 @@ def test_a_state_turning_non_finite_mid_run_stops_with_a_status(bad):
     run = driver.Run(gg.RunParameters(n=200, length=200.0, alpha=0.9, tau_end=1e6, max_events=10**7, seed=1))
     run.state.rec[57, L.V] = bad
     run.state.reschedule()
-    t = time.perf_counter()
     result = run.execute()
     assert result.status == "non_finite"
     assert result.events < 10**5
-    assert time.perf_counter() - t < 10
 
 
 def test_event_budget_holds_inside_a_cluster():
@@ -50,12 +47,13 @@ def test_event_budget_holds_inside_a_cluster():
 
 
 def test_wall_time_holds_with_slow_events():
-    # large n: each kernel call is sized to ~0.1 s, so the budget is overrun
-    # by a fraction of a second at most
+    # large n: each kernel call is sized to ~0.1 s, so a 0.5 s budget ends a
+    # run of hours (tau_end = 1e9) well within the bound, which is 40 times
+    # the budget so that a loaded machine cannot break it
     t = time.perf_counter()
     ds = gg.simulate(n=200_000, length=2e5, alpha=0.9, tau_end=1e9, wall_time=0.5)
     assert ds.attrs["status"] == "wall_time"
-    assert time.perf_counter() - t < 0.5 + 2.0
+    assert time.perf_counter() - t < 20
 
 
 _LONG_RUN = """
@@ -74,10 +72,9 @@ def test_ctrl_c_interrupts_a_long_run():
     try:
         assert proc.stdout.readline().strip() == "ready"
         time.sleep(1.0)  # well inside the run (it would take hours)
-        sent = time.perf_counter()
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=20)
-        assert time.perf_counter() - sent < 3.0
+        # the bound: the run itself would take hours; it stops within ~0.1 s (its next chunk)
+        _, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()

@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -89,9 +90,30 @@ def test_cli_writes_the_same_run(tmp_path):
     assert np.isclose(float(gg.open_run(out2).ln_T[0]), float(ref.ln_T[-1]), rtol=1e-12)
 
 
-def test_cli_help():
+def test_the_cli_offers_every_parameter_with_the_library_s_defaults():
+    import argparse
+    import dataclasses
+
+    from granular_gas.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)).choices["simulate"]
+    options = {a.dest: a for a in sub._actions}
+    fields = {f.name: f.default for f in dataclasses.fields(gg.RunParameters)}
+    internal = {"collapse_run", "x0", "v0"}  # set by the library or by --restart
+    assert set(fields) - internal <= set(options), set(fields) - internal - set(options)
+    for name, default in fields.items():
+        if name in internal:
+            continue
+        action = options[name]
+        parsed = action.default if action.default is not None else None
+        assert (tuple(parsed) if isinstance(parsed, (list, tuple)) else parsed) == default, (name, parsed, default)
+        # a default the help text states is the one argparse uses
+        match = re.search(r"\(default ([^:)]+)\)", action.help or "")
+        if match:
+            assert float(match.group(1)) == default if isinstance(default, float) else match.group(1) == str(default), (name, action.help)
+    # and the installed command prints it
     proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", "simulate", "--help"], capture_output=True, text=True)
-    assert proc.returncode == 0 and "--tau-end" in proc.stdout
+    assert proc.returncode == 0 and all(f"--{name.replace('_', '-')}" in proc.stdout for name in set(fields) - internal)
 
 
 def test_ring_final_state_restarts():

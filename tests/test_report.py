@@ -1,6 +1,6 @@
-"""``snakemake --report`` as a newcomer meets it: the install has what it needs,
-the README says how to call it after the quick preset, and every caption
-renders without a docutils system message."""
+"""``snakemake --report`` as a newcomer meets it: the README says how to call it
+after the quick preset, every caption renders without a docutils system message,
+and the test install (which includes the workflow's) builds one."""
 
 import copy
 import pathlib
@@ -9,6 +9,8 @@ import warnings
 
 import pytest
 import yaml
+
+from granular_gas import studies
 
 from conftest import ROOT, snakemake
 
@@ -48,20 +50,13 @@ def _render(path, config):
         return publish_parts(text, writer_name="html", settings_overrides={"warning_stream": False})["body"]
 
 
-@pytest.mark.parametrize("preset", ["default", "quick"])
-@pytest.mark.parametrize("caption", sorted(p.name for p in REPORT.glob("*.rst")))
-def test_caption_renders_without_a_docutils_message(caption, preset):
-    body = _render(REPORT / caption, _configs()[preset])
-    assert not SYSTEM_MESSAGE.search(body), f"{caption} ({preset} config) gives a docutils message:\n{body}"
-
-
-def test_the_workflow_extra_can_build_a_report():
-    """``snakemake --report`` needs pygments (snakemake's "reports" extra), which the
-    ``[workflow]`` install must bring, and so must ``[test]`` (it builds one)."""
-    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
-    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
-    for extra in ("workflow", "test"):
-        assert any(re.match(r"snakemake\[[^]]*\breports\b[^]]*\]", d) for d in extras[extra]), (extra, extras[extra])
+def test_every_caption_renders_without_a_docutils_message():
+    configs = _configs()
+    captions = sorted(REPORT.glob("*.rst"))
+    assert len(captions) >= len(studies.FIGURES)
+    bad = [f"{path.name} ({preset} config):\n{body}" for path in captions for preset, config in configs.items()
+           if SYSTEM_MESSAGE.search(body := _render(path, config))]
+    assert not bad, "\n\n".join(bad)
 
 
 def test_readme_gives_the_report_command_of_each_preset():

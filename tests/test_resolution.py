@@ -111,25 +111,24 @@ def test_figure6_tc_case_has_almost_no_zero_time_collisions(seed):
     assert run.state.es[L.E_SHIFTS] > 10  # the clock's origin moved
 
 
-@pytest.mark.parametrize("t_c, main_zero_time", [(1e-10, 1505), (1e-8, 1153)])
-def test_resolution_scene_cluster_moving_as_one_has_no_zero_time_collisions(t_c, main_zero_time):
+@pytest.mark.parametrize("t_c", [1e-10, 1e-8])
+def test_resolution_scene_cluster_moving_as_one_has_no_zero_time_collisions(t_c):
     # the resolution scene's figure-6 TC case at its stream's seed index 1
     # (the workflow's seed): a cluster of ~60 grains moving as one at
     # v ~ 0.042 cools until its relative speeds are 1..1000 ulps of v.  With
-    # double velocities equal doubles then glue pairs at zero gap (inelastic
+    # double velocities, equal doubles glue pairs at zero gap (inelastic
     # merges, and copies in elastic exchanges) that pass every hit on in zero
-    # time: main had main_zero_time of 1e6 events (0.150%, 0.115%), above
-    # the 0.1%.  Tight pairs now collide in double-double: none.  The
-    # bound, 1e-4 of the events, is ten times below main's count and the
-    # target, so the mechanism fails it, while a rare unresolved collision
-    # of a changed trajectory passes
+    # time (0.1-0.15% of the events); tight pairs collide in double-double.
+    # The bound is the scene's target (0.1% zero-time) with a factor of ten
+    # to spare: double velocities fail it, a rare unresolved collision of a
+    # changed trajectory passes
     from granular_gas.workflow import stream_seed
 
     seed = stream_seed("resolution", 1000, 0.9, 1)
     ds = gg.simulate(n=1000, length=1e4, alpha=0.9, boundary="walls", init="uniform", seed=seed, tau_end=2000,
                      regularization="tc", t_c=t_c)
     assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
-    assert ds.attrs["zero_time_collisions"] < 1e-4 * ds.attrs["events"] < 0.1 * main_zero_time
+    assert ds.attrs["zero_time_collisions"] < 1e-4 * ds.attrs["events"]
 
 
 def test_long_tc_run_reaches_t_end_without_collapse():

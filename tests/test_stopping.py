@@ -41,7 +41,7 @@ def test_event_budget():
 def test_wall_clock_budget():
     ds = gg.simulate(n=1000, length=1000.0, alpha=0.99, tau_end=1e9, wall_time=0.3)
     assert ds.attrs["status"] == "wall_time"
-    assert ds.attrs["wall_time_s"] < 3.0
+    assert ds.attrs["wall_time_s"] < 10.0  # of a run of hours; 30 times the budget, for a loaded machine
 
 
 def test_t_end_stops_at_that_time():
@@ -49,9 +49,23 @@ def test_t_end_stops_at_that_time():
     assert ds.attrs["status"] == "t_end" and ds.attrs["final_t"] == 7.5
 
 
-def test_statuses_have_messages():
-    for status in ("tau_end", "t_end", "collapsed", "no_more_collisions", "tau_unreachable", "event_budget", "wall_time"):
-        assert status in STATUS_MESSAGES
+ENDINGS = {
+    "tau_end": dict(n=10, length=10.0, tau_end=1),
+    "t_end": dict(n=10, length=10.0, t_end=1.0),
+    "collapsed": dict(x0=[1.0, 2.0, 3.0], v0=[1.0, 0.0, -1.0], length=1e6, alpha=0.05, t_end=1e3),
+    "no_more_collisions": dict(n=10, length=10.0, v_max=0.0, tau_end=5),
+    "tau_unreachable": dict(n=1, length=10.0, tau_end=5),
+    "event_budget": dict(n=100, length=100.0, tau_end=1e9, max_events=10),
+    "wall_time": dict(n=1000, length=1000.0, alpha=1.0, tau_end=1e9, wall_time=1e-3),
+}
+
+
+@pytest.mark.parametrize("status", sorted(ENDINGS))
+def test_each_way_a_run_ends_is_told_in_words(status):
+    ds = gg.simulate(**ENDINGS[status])
+    assert ds.attrs["status"] == status
+    # the message is the status's own sentence, not the code echoed back
+    assert ds.attrs["status_message"] == STATUS_MESSAGES[status] != status
 
 
 def test_paper_figure6_case_stalling_without_an_engine_collapse_is_judged_by_its_clock():

@@ -423,10 +423,24 @@ def test_calibration_scene_runs_the_whole_estimator_on_replicates():
 
     tables = calibration.compute({}, replicates=4, seeds=3, n=[100, 200], alpha=[0.8, 0.9], haff_times=2, points=41, init="uniform",
                                  depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, stream="test")
-    t = tables["calibration"]
-    assert set(tables["numbers"]["replicate"]) == {0, 1, 2, 3}
+    t, numbers = tables["calibration"], tables["numbers"]
+    assert set(numbers["replicate"]) == {0, 1, 2, 3}
     per = t[~t["quantity"].str.startswith("all ")]
-    assert len(per) >= 8 and (per["R"] == 4).all() and np.isfinite(per["ratio"]).all()
+    assert len(per) >= 8 and (per["R"] == 4).all()
+    # each row is what its replicates' numbers say: mean, scatter, and the ratio mean(se) / scatter
+    for _, row in per.iterrows():
+        vals = numbers[numbers["quantity"] == row["quantity"]]
+        assert len(vals) == 4 and vals["value"].nunique() == 4  # independent replicates
+        np.testing.assert_allclose(row["mean"], vals["value"].mean(), rtol=1e-12)
+        np.testing.assert_allclose(row["sd"], vals["value"].std(ddof=1), rtol=1e-12)
+        np.testing.assert_allclose(row["ratio"], vals["se"].mean() / row["sd"], rtol=1e-12)
+    # the physics of the replicates: k_alpha = 2 gamma / (1 - alpha^2) near kinetic theory's 0.9 (uniform start)
+    two_gamma = numbers[numbers["kind"] == "two_gamma"].set_index(["replicate", "n", "alpha"])["value"]
+    k = numbers[numbers["kind"] == "k_alpha"].set_index(["replicate", "n", "alpha"])["value"]
+    alpha = k.index.get_level_values("alpha").to_numpy()
+    np.testing.assert_allclose(k.to_numpy(), two_gamma.loc[k.index].to_numpy() / (1 - alpha**2), rtol=1e-12)
+    for _, row in per[per["kind"] == "k_alpha"].iterrows():
+        assert abs(row["mean"] - 0.9) < 4 * row["sd"] / np.sqrt(4) + 0.01, row
     s = calibration.summarise(tables)
     assert s["replicates"] == 4 and "4 independent replicate ensembles" in calibration.render(s)
 

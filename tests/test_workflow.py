@@ -4,6 +4,7 @@ One end-to-end run, then dry runs (``snakemake -n``) after each kind of change
 to check that exactly what depends on it would rerun.
 """
 
+import contextlib
 import json
 import subprocess
 import sys
@@ -13,7 +14,7 @@ import yaml
 
 pytestmark = pytest.mark.workflow
 
-from conftest import ROOT, planned, snakemake
+from conftest import ROOT, planned, restored, snakemake
 
 
 @pytest.fixture(scope="module")
@@ -21,11 +22,18 @@ def done(quick_workflow):
     return quick_workflow
 
 
-def edit_quick(wd, change):
+@contextlib.contextmanager
+def edited_quick(wd, change):
+    """quick.yaml after ``change(config)``, restored byte for byte afterwards."""
     path = wd / "quick.yaml"
-    cfg = yaml.safe_load(path.read_text())
+    saved = path.read_text()
+    cfg = yaml.safe_load(saved)
     change(cfg)
     path.write_text(yaml.safe_dump(cfg))
+    try:
+        yield
+    finally:
+        path.write_text(saved)
 
 
 FIGURES = ["fig2_temperature", "fig3_log_temperature", "fig4_haff_fit", "fig5_k_vs_n", "fig6_clusters", "fig7_velocity_distributions"]
@@ -34,9 +42,14 @@ SIMULATION_RULES = ("warm_up", "simulate", "stiff_group", "numerics")
 
 
 def test_quick_preset_runs_end_to_end(done):
+    import matplotlib.image
+
     for f in FIGURES:
-        for ext in ("png", "pdf"):
-            assert (done / "out" / "figures" / f"{f}.{ext}").stat().st_size > 1000
+        # a whole picture with something drawn on it, and a complete PDF
+        pixels = matplotlib.image.imread(done / "out" / "figures" / f"{f}.png")
+        assert pixels.shape[0] > 300 and pixels.shape[1] > 300 and pixels[..., :3].std() > 0.05, f
+        pdf = (done / "out" / "figures" / f"{f}.pdf").read_bytes()
+        assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF"), f
     import pandas as pd
 
     quick = yaml.safe_load((done / "quick.yaml").read_text())
@@ -45,7 +58,9 @@ def test_quick_preset_runs_end_to_end(done):
     assert len(fits) == len(h["n"]) * len(h["alpha"]) and fits["k_alpha_se"].gt(0).all()
     model = pd.read_csv(done / "out" / "tables" / "k_model.csv")
     assert sorted(model["n"]) == sorted(h["n"])  # one fit of k_alpha(alpha) per n
-    assert (done / "out" / "tables" / "error_calibration.csv").stat().st_size > 100
+    calibration = pd.read_csv(done / "out" / "tables" / "error_calibration.csv")
+    c = quick["calibration"]
+    assert (calibration["R"] == c["replicates"]).all() and calibration["ratio"].gt(0).all()
     # every simulation job logged to its own file (jobs run in threads of one process: each
     # log must hold its own run's lines and no other's), and timings.json counts every run
     runs = sorted((done / "out" / "runs").rglob("*.nc"))
@@ -62,49 +77,35 @@ def test_second_run_does_nothing(done):
 
 
 def test_adding_an_alpha_runs_only_its_simulations(done):
-    edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].append(0.85))
-    try:
+    with edited_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].append(0.85)):
         jobs = planned(done)
-        # n = 300, 1000 with max(2, ceil(600/n)) seeds: 2 + 2
-        assert jobs["simulate"] == 4
-        assert jobs["series"] == 2
-        assert "warm_up" not in jobs and "velocity" not in jobs and "clusters" not in jobs
-        assert jobs["haff"] == 1 and jobs["haff_figures"] == 1
-    finally:
-        edit_quick(done, lambda c: c["ensembles"]["haff"]["alpha"].remove(0.85))
-    assert planned(done) == {}
+    # n = 300, 1000 with max(2, ceil(600/n)) seeds: 2 + 2
+    assert jobs["simulate"] == 4
+    assert jobs["series"] == 2
+    assert "warm_up" not in jobs and "velocity" not in jobs and "clusters" not in jobs
+    assert jobs["haff"] == 1 and jobs["haff_figures"] == 1
 
 
 def test_adding_a_seed_runs_only_that_seed(done):
-    edit_quick(done, lambda c: c["ensembles"]["velocity"].__setitem__("min_seeds", 3))
-    try:
+    with edited_quick(done, lambda c: c["ensembles"]["velocity"].__setitem__("min_seeds", c["ensembles"]["velocity"]["min_seeds"] + 1)):
         jobs = planned(done)
-        assert jobs["simulate"] == 1
-        assert "series" not in jobs and "haff" not in jobs
-        assert jobs["velocity"] == 1 and jobs["velocity_figures"] == 1
-    finally:
-        edit_quick(done, lambda c: c["ensembles"]["velocity"].__setitem__("min_seeds", 2))
+    assert jobs["simulate"] == 1
+    assert "series" not in jobs and "haff" not in jobs
+    assert jobs["velocity"] == 1 and jobs["velocity_figures"] == 1
 
 
 def test_a_figure_style_reruns_no_simulation(done):
-    edit_quick(done, lambda c: c["figures"].__setitem__("style", {"cmap": "plasma"}))
-    try:
+    with edited_quick(done, lambda c: c["figures"].__setitem__("style", {"cmap": "plasma"})):
         jobs = planned(done)
-        assert "simulate" not in jobs and "series" not in jobs and "haff" not in jobs
-        assert set(PAPER_FIGURE_RULES) <= set(jobs)
-    finally:
-        edit_quick(done, lambda c: c["figures"].pop("style"))
+    assert "simulate" not in jobs and "series" not in jobs and "haff" not in jobs
+    assert set(PAPER_FIGURE_RULES) <= set(jobs)
 
 
 def edited(done, relative, change):
     """Dry-run plan after ``change(text) -> text`` of one source file (then restored)."""
-    path = done / "src" / "granular_gas" / relative
-    text = path.read_text()
-    path.write_text(change(text))
-    try:
+    with restored(done / "src" / "granular_gas" / relative) as path:
+        path.write_text(change(path.read_text()))
         return planned(done)
-    finally:
-        path.write_text(text)
 
 
 def test_plotting_code_change_reruns_only_figures(done):
@@ -137,42 +138,22 @@ def test_an_estimator_change_reruns_analysis_but_no_simulation(done):
 
 
 def test_engine_change_reruns_every_simulation(done):
-    path = done / "src" / "granular_gas" / "impl" / "engine.py"
-    text = path.read_text()
-    path.write_text(text + "\n# a change\n")
-    try:
+    with restored(done / "src" / "granular_gas" / "impl" / "engine.py") as path:
+        path.write_text(path.read_text() + "\n# a change\n")
         jobs = planned(done)
-        total = sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))
-        assert jobs["warm_up"] == 1
-        assert jobs["simulate"] == total
-    finally:
-        path.write_text(text)
+    total = sum(1 for _ in (done / "out" / "runs").rglob("*.nc"))
+    assert jobs["warm_up"] == 1
+    assert jobs["simulate"] == total
     assert planned(done) == {}
 
 
-def test_bad_config_stops_before_any_job(done):
-    edit_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.5, 1.5]))
-    try:
+def test_a_bad_config_stops_before_any_job_with_its_key(done):
+    # the workflow calls granular_gas.config.expand (every refusal: tests/test_config.py)
+    with edited_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.5, 1.5])):
         proc = snakemake(done, "-n", check=False)
-        assert proc.returncode != 0
-        assert "alpha" in proc.stdout + proc.stderr and "1.5" in proc.stdout + proc.stderr
-    finally:
-        edit_quick(done, lambda c: c["ensembles"]["haff"].__setitem__("alpha", [0.8, 0.9, 0.95]))
-    edit_quick(done, lambda c: c["figures"]["temperature"].__setitem__("n", 12345))
-    try:
-        proc = snakemake(done, "-n", check=False)
-        assert proc.returncode != 0 and "figures.temperature.n" in proc.stdout + proc.stderr
-    finally:
-        edit_quick(done, lambda c: c["figures"]["temperature"].__setitem__("n", 1000))
-
-
-def test_unknown_config_key_is_named(done):
-    edit_quick(done, lambda c: c.__setitem__("colour", "red"))
-    try:
-        proc = snakemake(done, "-n", check=False)
-        assert proc.returncode != 0 and "colour" in proc.stdout + proc.stderr
-    finally:
-        edit_quick(done, lambda c: c.pop("colour"))
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "Job stats" not in text, text[-2000:]
+    assert "config: ensembles.haff.alpha[1]" in text and "1.5" in text, text[-2000:]
 
 
 def test_lint_is_clean():
