@@ -27,6 +27,19 @@ def gaps(t_int, rec, xref, cold, pk):
     return np.maximum(out, 0.0)
 
 
+def mean(a):
+    """``np.mean(a)``, also where the sum of ``a`` overflows (n positions of order L near the float range).
+
+    The fallback sums ``a`` scaled by a power of two, which is exact, so it
+    gives the same mean wherever the plain sum is finite.
+    """
+    with np.errstate(over="ignore"):
+        m = float(np.mean(a))
+    if math.isfinite(m) or not np.all(np.isfinite(a)):
+        return m
+    return float(np.mean(np.ldexp(a, -40))) * 2.0**40
+
+
 def unwrapped_positions(h, n, length, ring, x_cm):
     """Positions of the n grains in index order from the gaps ``h`` (on a ring, not folded).
 
@@ -36,7 +49,7 @@ def unwrapped_positions(h, n, length, ring, x_cm):
     """
     if ring:
         y = np.concatenate(([0.0], np.cumsum(h[1:n])))
-        return y - np.mean(y) + x_cm
+        return y - mean(y) + x_cm
     return np.minimum(np.cumsum(h[:n]), length)
 
 

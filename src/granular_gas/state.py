@@ -51,7 +51,7 @@ class KernelState:
         self.ring = params.boundary == "periodic"
         x, v, self.com_removed = initial_state(params)
         # on a ring positions are anchored at the centre of mass, fixed in its frame
-        self.x_cm = float(np.mean(x)) if self.ring else None
+        self.x_cm = O.mean(x) if self.ring else None
         self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
         rec, k0 = L.slot_records(params, x, v)
         del x, v  # before the other arrays: the peak memory is the run's own
