@@ -24,3 +24,20 @@ def test_ring_positions_stay_finite_where_the_sum_of_positions_overflows():
     # the same dynamics in units of L (every time and gap scales with L)
     np.testing.assert_allclose(big["x_final"].values / 1e306, small["x_final"].values, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(big["x"].values / 1e306, small["x"].values, rtol=1e-9, atol=1e-9)
+
+
+# -- item 4: histogram_range --------------------------------------------------
+@pytest.mark.parametrize("value", [9e307, 1e308, sys.float_info.max])
+def test_histogram_range_whose_edges_overflow_is_refused(value):
+    with pytest.raises(ParameterError, match=r"histogram_range must be .*at most"):
+        RunParameters(n=100, tau_end=1, histogram_tau=[0], histogram_range=value)
+
+
+@pytest.mark.parametrize("bins", [1, 80])
+def test_largest_histogram_range_counts_every_grain(bins):
+    from granular_gas.checks import HISTOGRAM_RANGE_MAX
+
+    ds = gg.simulate(n=100, tau_end=1, histogram_tau=[0, 1], histogram_range=HISTOGRAM_RANGE_MAX, histogram_bins=bins)
+    counts = ds["histogram"].values
+    assert np.isfinite(ds["c_edge"].values).all() and np.isfinite(ds["c"].values).all()
+    assert (counts.sum(axis=-1) == 100).all()

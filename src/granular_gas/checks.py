@@ -27,6 +27,8 @@ V_MAX_MIN = FLOAT_MIN * 2.0**53
 # units, where speeds are about 1) 2^53 times shorter are still normal floats
 # (at L/n = 2^-1022 the engine spins on subnormal times)
 GAP_MIN = FLOAT_MIN * 2.0**53
+# the histogram's bin edges span 2 r: kept a factor of 2 inside the float range
+HISTOGRAM_RANGE_MAX = FLOAT_MAX / 4
 # a Gaussian start is bounded by 10 standard deviations (P < 2e-23 per grain)
 GAUSS_SIGMAS = 10.0
 # tau = 2N/n is computed in floats: the collision count N stays exact below 2^53

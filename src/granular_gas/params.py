@@ -26,7 +26,7 @@ from typing import Optional
 import numpy as np
 
 from .checks import (
-    COLLISIONS_MAX, FLOAT_MAX, GAP_MIN, GAUSS_SIGMAS, LENGTH_MAX, N_MAX, V_MAX_MIN, ParameterError,
+    COLLISIONS_MAX, FLOAT_MAX, GAP_MIN, GAUSS_SIGMAS, HISTOGRAM_RANGE_MAX, LENGTH_MAX, N_MAX, V_MAX_MIN, ParameterError,
     bounded, check_memory, choice, fail, finite, flag, integer, is_real, positive, tau_grid,
 )
 
@@ -97,7 +97,10 @@ class RunParameters:
         set_("seed", integer("seed", self.seed, 0, 2**63 - 1))
         set_("collapse_run", integer("collapse_run", self.collapse_run, 2, 2**31))
         set_("histogram_bins", integer("histogram_bins", self.histogram_bins, 1, 100_000))
-        set_("histogram_range", positive("histogram_range", self.histogram_range))
+        set_("histogram_range", bounded(
+            "histogram_range", self.histogram_range, 0.0, HISTOGRAM_RANGE_MAX,
+            f"a finite number > 0 and at most 1.8e308 / 4 = {HISTOGRAM_RANGE_MAX:.3g} (the bin edges span 2 r and "
+            "stay in the float range; |v/sqrt(T)| never exceeds sqrt(n))", lo_open=True))
         set_("final_state", flag("final_state", self.final_state))
 
         if (self.x0 is None) != (self.v0 is None):
