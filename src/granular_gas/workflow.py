@@ -207,3 +207,38 @@ def run_log_path(outdir, ensemble=None, n=None, alpha=None, seed=None):
 
 def series_path(outdir, ensemble, n, alpha):
     return f"{outdir}/series/{POINT_KEY.format(ensemble=ensemble, n=fmt(n), alpha=fmt(alpha))}.nc"
+
+
+# folders of the project that hold its sources, never outputs (refused as an
+# outdir also where git cannot say which files are tracked)
+SOURCE_DIRS = (".git", ".ci", "bench", "docs", "profiles", "src", "tests", "workflow")
+
+
+def outdir_problem(outdir, root="."):
+    """Why ``outdir`` would put the project's own files at risk, or None.
+
+    Snakemake deletes a failed job's outputs, and every output lies under
+    ``outdir``: it must hold no tracked file (``.gitkeep`` aside) and be no
+    source folder, nor the project itself or one of its parents.
+    """
+    import os
+    import subprocess
+
+    root = os.path.abspath(root)
+    target = os.path.abspath(os.path.join(root, outdir))
+    rel = os.path.relpath(target, root)
+    if rel == os.curdir or rel.split(os.sep)[0] == os.pardir and os.path.commonpath([root, target]) == target:
+        return f"outdir {outdir!r} is the project folder or one of its parents, which hold its tracked files"
+    if rel.split(os.sep)[0] == os.pardir:
+        return None  # outside the project
+    if rel.split(os.sep)[0] in SOURCE_DIRS:
+        return f"outdir {outdir!r} lies in the project's source folder {rel.split(os.sep)[0]!r} (tracked files)"
+    try:
+        listed = subprocess.run(["git", "ls-files", "-z", "--", rel], cwd=root, capture_output=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return None  # no git: the source folders above are the check
+    tracked = [p for p in listed.stdout.decode(errors="replace").split("\0") if p and os.path.basename(p) != ".gitkeep"]
+    if listed.returncode == 0 and tracked:
+        shown = ", ".join(tracked[:3]) + (f" and {len(tracked) - 3} more" if len(tracked) > 3 else "")
+        return f"outdir {outdir!r} holds tracked files of the project ({shown})"
+    return None

@@ -1,6 +1,15 @@
 # The numbers quoted in the README: each study's summary, their merge, the
 # README block (the studies' renders), and the committed gallery.
 
+# Snakemake deletes the outputs of a failed job, and every output lies under
+# OUT: it must not be where the project keeps its own files
+_outdir_problem = gw.outdir_problem(OUT)
+if _outdir_problem:
+    raise WorkflowError(
+        f"config: {_outdir_problem}; the workflow writes its outputs there and Snakemake deletes those of a "
+        "failed job: choose a folder of its own (default results, e.g. results/NAME)"
+    )
+
 
 rule summarise:
     input:
@@ -63,17 +72,19 @@ rule timings:
 
 
 rule publish:
-    # refreshes docs/figures/*.png and the README's results block (publish: true)
+    # refreshes docs/figures/*.png and the README's results block (publish: true).
+    # Only the flag is an output: Snakemake would delete the committed gallery
+    # if this job failed; the step writes the gallery and README atomically.
     input:
         figures=GALLERY,
         block=rules.readme_block.output[0],
     output:
-        gallery=[f"docs/figures/{os.path.basename(p)}" for p in GALLERY],
         flag=f"{OUT}/published.flag",
     log:
         f"{OUT}/logs/publish.log",
     params:
         step="publish",
+        gallery="docs/figures",
         readme="README.md",
     localrule: True
     run:

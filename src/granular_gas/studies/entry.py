@@ -198,21 +198,30 @@ def timings(smk):
 
 
 def publish(smk):
-    """Copy the PNGs into the committed gallery and splice the block into the README."""
+    """Copy the PNGs into the committed gallery and splice the block into the README.
+
+    The gallery is no output of the rule (Snakemake would delete it when the
+    job fails): every file is prepared first, under a temporary name, and
+    renamed only when all of them are complete, so a failure changes nothing.
+    """
+    import contextlib
     import os
 
     from ..atomic import atomic_path
     from ..report import splice
 
-    for src, dst in zip(_files(smk.input.figures), _files(smk.output.gallery)):
-        os.makedirs(os.path.dirname(dst), exist_ok=True)
-        with atomic_path(dst) as tmp:
-            shutil.copyfile(src, tmp)
     with open(smk.input.block) as fh:
         block = fh.read().rstrip("\n")
     with open(smk.params.readme) as fh:
-        text = fh.read()
-    write_text(smk.params.readme, splice(text, block))
+        text = splice(fh.read(), block)  # before any file is touched: fails on a README without its markers
+    os.makedirs(smk.params.gallery, exist_ok=True)
+    with contextlib.ExitStack() as stack:
+        for src in _files(smk.input.figures):
+            tmp = stack.enter_context(atomic_path(os.path.join(smk.params.gallery, os.path.basename(src))))
+            shutil.copyfile(src, tmp)
+        tmp = stack.enter_context(atomic_path(smk.params.readme))
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
     write_text(smk.output.flag, "published\n")
 
 
