@@ -21,8 +21,14 @@ signal re-delivered (``KeyboardInterrupt`` for SIGINT; SIGTERM then ends the
 process as it would have).  A second signal during the same write ends the
 process at once (the signal's default action, in the kernel).
 SIGKILL cannot be caught: it leaves the temporary file, which the next write
-of the same target on the same host removes (its process is gone), and which
-is otherwise harmless (``find DIR -name '.*.tmp' -mmin +60 -delete``).
+of the same target on the same host removes once no writer is at work in that
+directory, and which is otherwise harmless (``find DIR -name '.*.tmp' -mmin
++60 -delete``).  Liveness is a lock, not a PID (PIDs are per namespace: two
+containers sharing a host name and a volume see different processes): every
+writer holds a shared ``flock`` on the target's directory while its temporary
+file exists, and the cleanup removes files only while it holds the exclusive
+lock, which no live writer in any namespace of this kernel allows.  Where the
+file system has no such locks, nothing is removed.
 
 New files get the mode the umask gives (``0o666 & ~umask``, as ``open``
 does); a replaced file keeps its mode.
@@ -32,6 +38,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import fcntl
 import glob
 import os
 import secrets
@@ -60,23 +67,22 @@ def temporary_name(target):
     return os.path.join(directory, f".{base}.{_host()}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
 
 
-def _pid_alive(pid):
+def _open_directory(directory):
+    return os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+
+
+def _lock(fd, how):
+    """``flock(fd, how)``; False if it is held elsewhere or the file system has no locks."""
     try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
+        fcntl.flock(fd, how)
+    except OSError:
         return False
-    except PermissionError:
-        return True
     return True
 
 
-def clean_stale(path):
-    """Remove temporary files of ``path`` left by dead processes on this host.
-
-    Returns the removed names.  Temporary files of live processes, or of
-    other hosts (a shared file system), are left alone.
-    """
-    target = os.path.abspath(os.fspath(path))
+def _remove_stale(target):
+    """Remove this host's temporary files of ``target``; the caller holds the
+    directory's exclusive lock, so none of them has a live writer."""
     directory, base = os.path.split(target)
     prefix = os.path.join(directory, f".{base}.")
     removed = []
@@ -84,13 +90,30 @@ def clean_stale(path):
         parts = name[len(prefix) : -len(".tmp")].rsplit(".", 2)
         if len(parts) != 3 or parts[0] != _host() or not parts[1].isdigit():
             continue
-        pid = int(parts[1])
-        if pid == os.getpid() or _pid_alive(pid):
-            continue
         with contextlib.suppress(FileNotFoundError):
             os.remove(name)
             removed.append(name)
     return removed
+
+
+def clean_stale(path):
+    """Remove temporary files of ``path`` left by dead writers on this host.
+
+    Returns the removed names.  While any writer holds its lock on the
+    directory (see the module docstring), nothing is removed; temporary files
+    of other hosts (a shared file system) are always left alone.
+    """
+    target = os.path.abspath(os.fspath(path))
+    try:
+        fd = _open_directory(os.path.dirname(target))
+    except OSError:
+        return []
+    try:
+        if not _lock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB):
+            return []
+        return _remove_stale(target)
+    finally:
+        os.close(fd)
 
 
 def check_target(path, what="output"):
@@ -200,7 +223,22 @@ def atomic_path(path):
         raise TargetError(f"output must name a file, not a directory; got {text!r}")
     directory = os.path.dirname(target)
     os.makedirs(directory, exist_ok=True)
-    clean_stale(target)
+    try:
+        lock = _open_directory(directory)
+    except OSError:  # an unreadable directory: no lock, so no cleanup either
+        yield from _write(target, directory)
+        return
+    try:
+        if _lock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB):
+            _remove_stale(target)
+        # held while the temporary file exists: the cleanup of other writers leaves it alone
+        _lock(lock, fcntl.LOCK_SH)
+        yield from _write(target, directory)
+    finally:
+        os.close(lock)
+
+
+def _write(target, directory):
     tmp = temporary_name(target)
     deferred = _Deferred(tmp)
     try:
