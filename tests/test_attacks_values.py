@@ -41,3 +41,41 @@ def test_largest_histogram_range_counts_every_grain(bins):
     counts = ds["histogram"].values
     assert np.isfinite(ds["c_edge"].values).all() and np.isfinite(ds["c"].values).all()
     assert (counts.sum(axis=-1) == 100).all()
+
+
+# -- item 6: grid points that fall on one collision -----------------------------
+@pytest.mark.parametrize("grid", ["record_tau", "snapshot_tau", "histogram_tau", "moments_tau"])
+def test_grid_values_on_one_collision_are_refused(grid):
+    # a record is taken at collision ceil(tau n / 2): 0.01, 0.02 and 0.03 are all collision 1 at n = 10
+    with pytest.raises(ParameterError, match=rf"{grid} must .*2/n = 0\.2 at n = 10.*0\.01, 0\.02 and 0\.03"):
+        RunParameters(n=10, tau_end=1, **{grid: [0, 0.01, 0.02, 0.03, 1]})
+
+
+def test_grid_values_one_collision_apart_are_all_recorded():
+    ds = gg.simulate(n=10, tau_end=1, record_tau=[0, 0.2, 0.4, 1], on_collapse="continue")
+    assert ds["tau"].values.tolist() == [0, 0.2, 0.4, 1]
+    assert ds.attrs["missing_records"] == "none"
+
+
+def test_a_single_grain_records_tau_0_and_lists_what_it_cannot_reach():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = gg.simulate(n=1, tau_end=1, record_tau=[0, 1], snapshot_tau=[0], histogram_tau=[0], moments_tau=[0])
+    assert ds.attrs["status"] == "tau_unreachable"
+    assert ds["tau"].values.tolist() == [0.0]
+    assert ds["snapshot_tau"].values.tolist() == [0.0] and ds["x"].shape == (1, 1)
+    assert ds["histogram_tau"].values.tolist() == [0.0] and ds["moments_tau"].values.tolist() == [0.0]
+    assert ds.attrs["missing_records"] == "temperature records at tau 1"
+
+
+def test_a_non_finite_start_lists_its_tau_0_record_as_missing():
+    from granular_gas.driver import Run
+
+    params = RunParameters(x0=[0.2, 0.8], v0=[1.0, -1.0], tau_end=1, record_tau=[0])
+    run = Run(params)
+    run.state.finite_start = False  # what a start that overflows the float range gives
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = run.execute()
+    assert result.status == "non_finite" and result.records is None
+    assert result.missing_records == ("temperature records at tau 0",)

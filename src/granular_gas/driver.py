@@ -52,14 +52,15 @@ def collisions_at(tau, n):
     return int(math.ceil(tau * n / 2.0 - 1e-9))
 
 
-def missing_records(params, collisions):
+def missing_records(params, collisions, observed=None):
     """What was asked for but not recorded because the run stopped after this
-    many collisions: ['snapshots at tau 40', ...]."""
+    many collisions (or, given ``observed``, the collision counts at which it
+    observed: a run that never started observes nothing): ['snapshots at tau 40', ...]."""
     p = params
     out = []
     for what, grid in (("temperature records", p.record_tau), ("snapshots", p.snapshot_tau),
                        ("histograms", p.histogram_tau), ("moments", p.moments_tau)):
-        lost = [t for t in grid if collisions_at(t, p.n) > collisions]
+        lost = [t for t in grid if collisions_at(t, p.n) > collisions or (observed is not None and collisions_at(t, p.n) not in observed)]
         if lost:
             shown = ", ".join(f"{t:g}" for t in lost[:5]) + (f" and {len(lost) - 5} more" if len(lost) > 5 else "")
             out.append(f"{what} at tau {shown}")
@@ -81,6 +82,7 @@ class Run:
         self.histogram_edges = O.histogram_edges(params.histogram_range, params.histogram_bins)
         self.collapse = None
         self.status = None
+        self.observed = set()  # collision counts at which the run observed
         self.events = 0
         self.run_seconds = 0.0
         self.cpu_seconds = 0.0
@@ -89,6 +91,7 @@ class Run:
     def _observe(self, n_now, wanted):
         st = self.state
         tau = 2.0 * n_now / self.n
+        self.observed.add(n_now)
         if "record" in wanted:
             r = self.records
             r["tau"].append(tau)
@@ -171,6 +174,9 @@ class Run:
 
         if p.tau_end is not None and p.t_end is None and self.n == 1 and p.tau_end > 0:
             self.status = "tau_unreachable"
+            if points and points[0] == 0:  # the start itself is observable
+                self._observe(0, plan[0])
+                next_point = 1
         if not st.finite_start:
             self.status = "non_finite"
         while self.status is None:
@@ -272,7 +278,7 @@ class Run:
             x_final=x_final,
             v_final=v_final,
             collapse=collapse,
-            missing_records=tuple(missing_records(p, ncoll)),
+            missing_records=tuple(missing_records(p, ncoll, self.observed)),
             collisions=ncoll,
             wall_hits=nwall,
             zero_time_collisions=int(st.es[L.E_NZERO]),

@@ -165,7 +165,26 @@ class RunParameters:
 
         for name in ("record_tau", "snapshot_tau", "histogram_tau", "moments_tau"):
             set_(name, tau_grid(name, getattr(self, name), tau_end))
+            self._check_distinct_collisions(name)
         check_memory(self.n, len(self.snapshot_tau))
+
+    def _check_distinct_collisions(self, name):
+        """Each value of a grid is observed at collision ceil(tau n / 2) (as the
+        driver's ``collisions_at``): values sharing one would give one record."""
+        grid = np.asarray(getattr(self, name), dtype=float)
+        if grid.size < 2:
+            return
+        counts = np.ceil(grid * self.n / 2.0 - 1e-9)
+        same = np.flatnonzero(counts[1:] == counts[:-1])
+        if same.size:
+            i = int(same[0])
+            j = i + 1
+            while j + 1 < grid.size and counts[j + 1] == counts[i]:
+                j += 1
+            values = [f"{t:g}" for t in grid[i : j + 1]]
+            shown = ", ".join(values[:-1]) + " and " + values[-1]
+            fail(name, f"values on distinct collisions ceil(tau n / 2), so about 2/n = {2.0 / self.n:.3g} at n = {self.n} "
+                 f"apart or more (one record per collision)", f"{shown}, all at collision {int(counts[i])}")
 
     def _check_length(self):
         n = self.n if self.x0 is None else np.size(self.x0)
