@@ -1,5 +1,11 @@
 # Simulation: one job per (ensemble, n, alpha, seed) -> a netCDF file; the
 # ensemble series of every (n, alpha).
+from granular_gas.studies.entry import install_stop_on_terminate
+
+
+onstart:
+    # after Snakemake's own SIGTERM handler, which would wait for every running job
+    install_stop_on_terminate()
 
 
 rule warm_up:

@@ -62,6 +62,32 @@ def install_stop_on_interrupt():
     signal.signal(signal.SIGINT, interrupt)
 
 
+def install_stop_on_terminate():
+    """Make SIGTERM (schedulers, ``timeout``, ``kill``) stop the running jobs as Ctrl-C does.
+
+    Snakemake's scheduler installs its own SIGTERM handler when it starts,
+    which waits for every running job (hours for a long run) and then
+    reports failure: call this after it (the workflow's ``onstart``).  The
+    runs are asked to stop at their next chunk, then Snakemake's handler
+    runs.  Only in the main thread.
+    """
+    from ..driver import INTERRUPT
+
+    if threading.current_thread() is not threading.main_thread():
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+
+    def terminate(signum, frame):
+        INTERRUPT.set()
+        if callable(previous):
+            previous(signum, frame)
+        elif previous == signal.SIG_DFL:
+            signal.signal(signum, signal.SIG_DFL)
+            signal.raise_signal(signum)
+
+    signal.signal(signal.SIGTERM, terminate)
+
+
 @contextmanager
 def _job_log(path):
     """This thread's log lines (of this package) to the rule's log file."""
