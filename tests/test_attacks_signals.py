@@ -72,3 +72,38 @@ def test_sigterm_stops_a_running_simulation_in_the_workflow(tmp_path):
     assert "interrupted" in log.read_text()
     assert not (tmp_path / target).exists()
     assert not any((tmp_path / ".snakemake" / "locks").glob("*")), "the lock stayed"
+
+
+# -- item 10: stderr that fails under the progress printer ----------------------
+CLI_FAST_PROGRESS = (
+    "import sys; import granular_gas.driver as d; d.PROGRESS_SECONDS = 0.0; "  # a report after every chunk
+    "from granular_gas.cli import main; sys.exit(main(sys.argv[1:]))"
+)
+
+
+def cli_args(out):
+    return ["simulate", "--n", "2000", "--length", "2000", "--alpha", "1", "--tau-end", "20000", "--out", str(out)]
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="no /dev/full")
+def test_a_full_stderr_does_not_stop_the_run(tmp_path):
+    out = tmp_path / "p.nc"
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([sys.executable, "-c", CLI_FAST_PROGRESS, *cli_args(out)], stderr=full, timeout=300)
+    assert proc.returncode == 0
+    import granular_gas as gg
+
+    assert gg.open_run(out).attrs["status"] == "tau_end"
+
+
+def test_a_closed_stderr_pipe_does_not_stop_the_run(tmp_path):
+    # `granular-gas simulate ... 2>&1 | head -c 10`: the reader is gone after the first bytes
+    # (the run takes seconds, so even at the default 2 s between reports it reports)
+    out = tmp_path / "p.nc"
+    proc = subprocess.Popen([sys.executable, "-c", CLI_FAST_PROGRESS, *cli_args(out)], stderr=subprocess.PIPE)
+    proc.stderr.read(10)
+    proc.stderr.close()
+    assert proc.wait(timeout=300) == 0
+    import granular_gas as gg
+
+    assert gg.open_run(out).attrs["status"] == "tau_end"

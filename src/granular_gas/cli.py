@@ -28,6 +28,15 @@ def _terminate(signum, frame):
     raise Terminated
 
 
+def report(line):
+    """Print ``line`` on stderr, ignoring a failing stderr (a full disk, a closed pipe):
+    a message is never a reason to lose the run (as ``driver.report``, which imports numba)."""
+    try:
+        print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
 def parse_grid(text):
     """A tau grid: ``"0:20:0.5"`` (start:stop:step, stop included) or ``"1,2,5"``."""
     text = text.strip()
@@ -137,7 +146,7 @@ def _simulate(args):
         params = _parameters(args)
         check_target(args.out, "out")
     except (ParameterError, TargetError) as err:
-        print(f"granular-gas: error: {err}", file=sys.stderr)
+        report(f"granular-gas: error: {err}")
         return 2
     from .simulation import simulate
     from .runfile import write_netcdf
@@ -146,13 +155,13 @@ def _simulate(args):
     try:
         write_netcdf(ds, args.out)
     except OSError as err:
-        print(f"granular-gas: error: could not write {args.out!r} ({err}); nothing was written, an old file is unchanged", file=sys.stderr)
+        report(f"granular-gas: error: could not write {args.out!r} ({err}); nothing was written, an old file is unchanged")
         return 1
     if not args.quiet:
-        print(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}", file=sys.stderr)
+        report(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}")
     if ds.attrs["status"] == "collapsed":
-        print("granular-gas: hint: to run past it, add --regularization tc --t-c 1e-8 (or --regularization cutoff --delta 1e-4),"
-              " or --on-collapse continue", file=sys.stderr)
+        report("granular-gas: hint: to run past it, add --regularization tc --t-c 1e-8 (or --regularization cutoff --delta 1e-4),"
+               " or --on-collapse continue")
     return 0
 
 
@@ -165,7 +174,7 @@ def main(argv=None):
         return _simulate(args)
     except KeyboardInterrupt as err:
         what = "terminated (SIGTERM)" if isinstance(err, Terminated) else "interrupted"
-        print(f"granular-gas: {what}; {args.out} not written (an old file is unchanged)", file=sys.stderr)
+        report(f"granular-gas: {what}; {args.out} not written (an old file is unchanged)")
         return 143 if isinstance(err, Terminated) else 130
     finally:
         signal.signal(signal.SIGTERM, previous)

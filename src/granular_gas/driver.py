@@ -37,6 +37,9 @@ RENORM_BELOW = 2.0**-8
 # progress reports are never held up by more than a fraction of a second.
 CHUNK_SECONDS = 0.1
 
+# seconds between progress reports on stderr
+PROGRESS_SECONDS = 2.0
+
 
 # Set it to stop every run of this process at its next chunk: for programs that run
 # simulations in threads, which no signal reaches (the workflow sets it on Ctrl-C).
@@ -65,6 +68,16 @@ def missing_records(params, collisions, observed=None):
             shown = ", ".join(f"{t:g}" for t in lost[:5]) + (f" and {len(lost) - 5} more" if len(lost) > 5 else "")
             out.append(f"{what} at tau {shown}")
     return out
+
+
+def report(line):
+    """Print ``line`` on stderr; False if stderr fails (a full disk, a closed
+    pipe): progress is a courtesy, never a reason to lose the run."""
+    try:
+        print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):  # ValueError: stderr closed
+        return False
+    return True
 
 
 class Run:
@@ -225,10 +238,10 @@ class Run:
             now = time.perf_counter()
             if p.wall_time is not None and now - start >= p.wall_time and self.status is None:
                 self.status = "wall_time"
-            if self.progress and now - last_report > 2.0:
+            if self.progress and now - last_report > PROGRESS_SECONDS:
                 last_report = now
                 rate = self.events / max(now - start, 1e-9)
-                print(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}", file=sys.stderr, flush=True)
+                self.progress = report(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}")
         self.run_seconds = time.perf_counter() - start
         self.cpu_seconds = time.thread_time() - cpu_start
         st.close_epoch(finite=self.status != "non_finite")
