@@ -116,6 +116,26 @@ def clean_stale(path):
         os.close(fd)
 
 
+def _check_name_lengths(target, ancestor, what, text):
+    """Every name to be created, the temporary one included, within the file system's limit."""
+    try:
+        limit = os.pathconf(ancestor, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    directory, base = os.path.split(target)
+    for component in os.path.relpath(directory, ancestor).split(os.sep):
+        if component != os.curdir and len(os.fsencode(component)) > limit:
+            raise TargetError(f"{what} {text!r} cannot be created: the folder name {component[:40]!r}... is longer than "
+                              f"this file system's {limit} bytes")
+    extra = len(os.fsencode(os.path.basename(temporary_name(target)))) - len(os.fsencode(base))
+    if len(os.fsencode(base)) + extra > limit:
+        raise TargetError(
+            f"{what} {text!r}: the file name is too long: {len(os.fsencode(base))} bytes, at most {limit - extra} here "
+            f"(this file system allows {limit} bytes per name, and the temporary file written first, "
+            f"'.NAME.{_host()}.{os.getpid()}.RANDOM.tmp', adds {extra})"
+        )
+
+
 def check_target(path, what="output"):
     """Refuse, before any work, an output path that cannot be written.
 
@@ -138,6 +158,7 @@ def check_target(path, what="output"):
         ancestor = os.path.dirname(ancestor)
     if not os.path.isdir(ancestor):
         raise TargetError(f"{what} {text!r} cannot be created: {ancestor!r} is not a directory")
+    _check_name_lengths(target, ancestor, what, text)
     probe = os.path.join(ancestor, f".granular-gas-probe.{os.getpid()}.{secrets.token_hex(4)}")
     try:
         os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
@@ -222,6 +243,10 @@ def atomic_path(path):
     if os.path.isdir(target):
         raise TargetError(f"output must name a file, not a directory; got {text!r}")
     directory = os.path.dirname(target)
+    ancestor = directory
+    while not os.path.lexists(ancestor):
+        ancestor = os.path.dirname(ancestor)
+    _check_name_lengths(target, ancestor, "output", text)
     os.makedirs(directory, exist_ok=True)
     try:
         lock = _open_directory(directory)
