@@ -41,3 +41,45 @@ def test_the_longest_accepted_name_is_written(tmp_path):
     write_text(tmp_path / name, "x\n")
     assert (tmp_path / name).read_text() == "x\n"
     assert len(name) > 150  # the host name and PID are shorter than that
+
+
+# -- item 12: a real full disk -------------------------------------------------
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 1 MB tmpfs (root and mount(8) needed; skipped otherwise)."""
+    where = tmp_path / "disk"
+    where.mkdir()
+    if os.geteuid() != 0:
+        pytest.skip("a real small file system needs root (mount -t tmpfs)")
+    proc = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(where)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        pytest.skip(f"cannot mount a 1 MB tmpfs here: {proc.stderr.strip()}")
+    try:
+        yield where
+    finally:
+        subprocess.run(["umount", "-l", str(where)], capture_output=True)
+
+
+BIG = ["--n", "100000", "--length", "100000", "--tau-end", "0.01", "--snapshot-tau", "0", "--quiet"]  # about 2.4 MB of arrays
+
+
+def test_a_full_disk_keeps_the_old_file_and_says_so(small_disk):
+    cli = [sys.executable, "-m", "granular_gas.cli", "simulate"]
+    target = small_disk / "run.nc"
+    subprocess.run([*cli, "--n", "10", "--tau-end", "1", "--quiet", "--out", str(target)], check=True, timeout=300)
+    before = target.read_bytes()
+    proc = subprocess.run([*cli, *BIG, "--out", str(target)], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+    assert "could not write" in proc.stderr and "No space left on device" in proc.stderr, proc.stderr
+    assert target.read_bytes() == before and [p.name for p in small_disk.iterdir()] == ["run.nc"]
+
+
+def test_a_full_disk_is_an_oserror_of_write_netcdf(small_disk):
+    import errno
+
+    ds = gg.simulate(n=100000, length=100000, tau_end=0.01, snapshot_tau=[0])
+    with pytest.raises(OSError) as info:
+        gg.write_netcdf(ds, small_disk / "run.nc")
+    assert info.value.errno == errno.ENOSPC and "run.nc" in str(info.value)
+    assert list(small_disk.iterdir()) == []

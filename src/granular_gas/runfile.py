@@ -98,8 +98,27 @@ def write_netcdf(ds, path):
             if name in stored.data_vars and var.size > 64:
                 encoding[name].update(zlib=True, complevel=4)
     with atomic_path(path) as tmp:
-        stored.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
-        _append_trailer(tmp)
+        try:
+            stored.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+            _append_trailer(tmp)
+        except RuntimeError as err:
+            raise _write_error(err, tmp, path, stored.nbytes) from err
+
+
+def _write_error(err, tmp, path, size):
+    """An OSError for netCDF's RuntimeError ("NetCDF: HDF error"), which is how
+    a full disk (among other write failures) reaches Python."""
+    import errno
+    import os
+
+    try:
+        fs = os.statvfs(os.path.dirname(os.path.abspath(tmp)))
+        free = fs.f_bavail * fs.f_frsize
+    except OSError:
+        free = None
+    if free is not None and free < max(size, 1 << 20):  # measured with the partial file still there
+        return OSError(errno.ENOSPC, f"{os.strerror(errno.ENOSPC)} ({free} bytes free; netCDF: {err})", os.fspath(path))
+    return OSError(errno.EIO, f"netCDF could not write the file ({err})", os.fspath(path))
 
 
 # A checksum of the file's own bytes, appended after the HDF5 data (HDF5 and
