@@ -83,3 +83,30 @@ def test_a_full_disk_is_an_oserror_of_write_netcdf(small_disk):
         gg.write_netcdf(ds, small_disk / "run.nc")
     assert info.value.errno == errno.ENOSPC and "run.nc" in str(info.value)
     assert list(small_disk.iterdir()) == []
+
+
+# -- item 15: the command line --------------------------------------------------
+def test_a_negative_grid_start_is_a_grid_not_a_flag(tmp_path):
+    proc = subprocess.run([*CLI, "--record-tau", "-0.5:1:0.5", "--out", "r.nc"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2
+    assert "record_tau must be finite tau values >= 0" in proc.stderr, proc.stderr
+    assert "expected one argument" not in proc.stderr and list(tmp_path.iterdir()) == []
+
+
+def test_restart_from_a_file_of_another_program_does_not_advise_deleting_it(tmp_path):
+    other = tmp_path / "notes.txt"
+    other.write_text("not a run\n")
+    proc = subprocess.run([*CLI, "--restart", str(other), "--out", "r.nc"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2
+    assert "restart must name a run file written with --final-state" in proc.stderr, proc.stderr
+    assert "delete" not in proc.stderr and other.read_text() == "not a run\n"
+
+
+def test_an_out_name_the_netcdf_library_cannot_take_is_refused_before_the_run(tmp_path):
+    # a name that is not UTF-8 (a Latin-1 'é', as a non-UTF-8 locale passes it) reaches Python
+    # with surrogates, which netCDF's C library cannot be given
+    proc = subprocess.run([*CLI, "--out", b"caf\xe9.nc"], cwd=tmp_path, capture_output=True, timeout=300)
+    err = proc.stderr.decode(errors="replace")
+    assert proc.returncode == 2, err
+    assert "out" in err and "UTF-8" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []

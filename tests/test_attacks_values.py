@@ -79,3 +79,33 @@ def test_a_non_finite_start_lists_its_tau_0_record_as_missing():
         result = run.execute()
     assert result.status == "non_finite" and result.records is None
     assert result.missing_records == ("temperature records at tau 0",)
+
+
+# -- item 15: clear messages for odd inputs -------------------------------------
+def test_params_that_are_not_run_parameters_are_named():
+    with pytest.raises(ParameterError, match=r"params must be a RunParameters.*dict"):
+        gg.simulate(params={"n": 10, "tau_end": 1})
+
+
+def test_a_timedelta_grid_is_refused_naming_the_grid():
+    with pytest.raises(ParameterError, match=r"^record_tau must be"):
+        RunParameters(n=10, tau_end=1, record_tau=np.array([1, 2], dtype="timedelta64[s]"))
+    with pytest.raises(ParameterError, match=r"^record_tau must be"):
+        RunParameters(n=10, tau_end=1, record_tau=[np.timedelta64(1, "s")])
+
+
+def test_a_masked_initial_state_is_refused():
+    x0 = np.ma.masked_array([0.1, 0.5, 0.9], mask=[False, True, False])
+    with pytest.raises(ParameterError, match=r"x0 .*masked"):
+        RunParameters(x0=x0, v0=[1.0, 0.0, -1.0], tau_end=1)
+    # a mask that hides nothing is the plain array
+    p = RunParameters(x0=np.ma.masked_array([0.1, 0.5, 0.9], mask=False), v0=[1.0, 0.0, -1.0], tau_end=1)
+    assert p.x0.tolist() == [0.1, 0.5, 0.9]
+
+
+def test_0d_arrays_are_numbers():
+    p = RunParameters(n=np.array(10), tau_end=np.array(1.0), alpha=np.array(0.9))
+    assert (p.n, p.tau_end, p.alpha) == (10, 1.0, 0.9) and type(p.alpha) is float
+    with pytest.raises(ParameterError) as info:
+        RunParameters(n=10, tau_end=1, alpha=np.array(1.5))
+    assert str(info.value) == "alpha must be in (0, 1]; got 1.5"

@@ -136,13 +136,31 @@ def _check_name_lengths(target, ancestor, what, text):
         )
 
 
-def check_target(path, what="output"):
+def utf8_problem(target):
+    """Why the C libraries that take names as UTF-8 (netCDF) would write ``target`` elsewhere or fail, or None.
+
+    Python passes names to the file system in the locale's encoding; where
+    that is not UTF-8, or the name holds bytes that are not (surrogates),
+    the two differ.
+    """
+    try:
+        same = target.encode("utf-8") == os.fsencode(target)
+    except UnicodeEncodeError:
+        same = False
+    if same:
+        return None
+    return (f"the name is not the same in UTF-8, which the netCDF library takes, and in this locale's encoding "
+            f"({sys.getfilesystemencoding()}); use a UTF-8 locale (LC_ALL=C.UTF-8) or an ASCII name")
+
+
+def check_target(path, what="output", utf8=False):
     """Refuse, before any work, an output path that cannot be written.
 
     ``path`` must be non-empty, not a directory, and its directory must exist
     (or be creatable: its nearest existing ancestor is a writable directory).
     Writability is probed by creating and removing a file, which is right for
-    root, ACLs and read-only mounts alike.  Raises :class:`TargetError`.
+    root, ACLs and read-only mounts alike.  ``utf8``: the path must also be
+    the same in UTF-8 (for netCDF, see :func:`utf8_problem`).  Raises :class:`TargetError`.
     Returns the absolute path.
     """
     text = os.fspath(path) if path is not None else ""
@@ -159,6 +177,8 @@ def check_target(path, what="output"):
     if not os.path.isdir(ancestor):
         raise TargetError(f"{what} {text!r} cannot be created: {ancestor!r} is not a directory")
     _check_name_lengths(target, ancestor, what, text)
+    if utf8 and utf8_problem(target):
+        raise TargetError(f"{what} {text!r} cannot be written: {utf8_problem(target)}")
     probe = os.path.join(ancestor, f".granular-gas-probe.{os.getpid()}.{secrets.token_hex(4)}")
     try:
         os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))

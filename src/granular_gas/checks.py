@@ -49,15 +49,24 @@ class ParameterError(ValueError):
 
 
 def fail(name, allowed, value):
-    raise ParameterError(f"{name} must be {allowed}; got {value!r}")
+    raise ParameterError(f"{name} must be {allowed}; got {_scalar(value)!r}")
+
+
+def _scalar(value):
+    """A 0-d array as its number (``np.array(0.9)`` is 0.9); anything else as it is."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        return value.item()
+    return value
 
 
 def is_real(value):
-    """A real number, not a bool or a string (numpy scalars included)."""
-    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+    """A real number, not a bool, a string or a time (numpy scalars and 0-d arrays included)."""
+    value = _scalar(value)
+    return (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_, np.timedelta64, np.datetime64)))
 
 
 def finite(name, value, allowed="a finite number"):
+    value = _scalar(value)
     if not is_real(value):
         fail(name, allowed, value)
     f = float(value)
@@ -145,6 +154,7 @@ def positive(name, value):
 def integer(name, value, lo, hi=None):
     """An integer (or a float with an integer value) in [lo, hi]."""
     allowed = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
+    value = _scalar(value)
     if not is_real(value):
         fail(name, allowed, value)
     if isinstance(value, numbers.Integral):
@@ -183,7 +193,7 @@ def tau_grid(name, values, tau_end):
         arr = np.atleast_1d(np.asarray(values))
     except (TypeError, ValueError):
         arr = np.atleast_1d(np.asarray(values, dtype=object))
-    if arr.dtype.kind == "b":
+    if arr.dtype.kind in "bmM":  # booleans, times and dates are no tau values
         fail(name, allowed, values)
     if arr.ndim != 1:
         fail(name, allowed, f"an array of shape {arr.shape}")

@@ -132,7 +132,9 @@ def _parameters(args):
         try:
             ds = open_run(args.restart)
         except (OSError, ValueError) as err:
-            raise ParameterError(f"restart must be a readable, intact run file; got {args.restart!r} ({err})") from None
+            # the file may be another program's: say what is wrong, not what to do with it
+            why = getattr(err, "reason", None) or getattr(err, "strerror", None) or str(err)
+            raise ParameterError(f"restart must name a run file written with --final-state; {args.restart!r} is not one: {why}") from None
         if "x_final" not in ds or "v_final" not in ds:
             raise ParameterError(f"restart must name a file written with --final-state; {args.restart!r} has no x_final/v_final")
         kw["x0"] = ds["x_final"].values
@@ -144,7 +146,7 @@ def _parameters(args):
 def _simulate(args):
     try:
         params = _parameters(args)
-        check_target(args.out, "out")
+        check_target(args.out, "out", utf8=True)
     except (ParameterError, TargetError) as err:
         report(f"granular-gas: error: {err}")
         return 2
@@ -165,8 +167,23 @@ def _simulate(args):
     return 0
 
 
+GRID_OPTIONS = ("--record-tau", "--snapshot-tau", "--histogram-tau", "--moments-tau")
+
+
+def _grid_values_attached(argv):
+    """``--record-tau -0.5:1:0.5`` as ``--record-tau=-0.5:1:0.5``: argparse takes a
+    value that starts with '-' and is not a plain number for an option, and would
+    say "expected one argument" instead of what is wrong with the grid."""
+    out = list(argv)
+    for i in range(len(out) - 2, -1, -1):
+        if out[i] in GRID_OPTIONS and out[i + 1][:1] == "-" and out[i + 1][1:2] in "0123456789.":
+            out[i : i + 2] = [f"{out[i]}={out[i + 1]}"]
+    return out
+
+
 def main(argv=None):
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser().parse_args(_grid_values_attached(argv))
     if args.command != "simulate":
         return 2
     previous = signal.signal(signal.SIGTERM, _terminate)

@@ -198,8 +198,12 @@ class RunParameters:
     def _check_initial_state(self):
         arrays = []
         for name in ("x0", "v0"):
+            given = getattr(self, name)
+            if np.ma.is_masked(given):  # np.asarray would drop the mask and use the hidden values
+                fail(name, "an array without masked values (fill them, or give the unmasked grains only)",
+                     f"{int(np.ma.count_masked(given))} masked values")
             try:
-                raw = np.asarray(getattr(self, name))
+                raw = np.asarray(np.ma.getdata(given) if np.ma.isMaskedArray(given) else given)
             except (TypeError, ValueError):
                 fail("x0 and v0", "1-d arrays of numbers", f"{name} not an array")
             numeric = raw.dtype.kind in "iuf" or (raw.dtype.kind == "O" and all(is_real(x) for x in raw.ravel()))

@@ -17,7 +17,7 @@ import os
 import numpy as np
 import xarray as xr
 
-from .atomic import atomic_path
+from .atomic import TargetError, atomic_path, utf8_problem
 
 CHECKSUM_ATTR = "content_sha256"
 
@@ -25,9 +25,10 @@ CHECKSUM_ATTR = "content_sha256"
 class _NamedFileError:
     """An error about one file: its message names the file, and ``filename`` holds it."""
 
-    def __init__(self, message, path):
+    def __init__(self, message, path, reason=None):
         super().__init__(message)
         self.filename = path
+        self.reason = reason or message  # what is wrong, without advice (which depends on who asked)
 
     def __str__(self):
         return self.args[0]
@@ -97,6 +98,9 @@ def write_netcdf(ds, path):
             encoding[name] = {"fletcher32": True}
             if name in stored.data_vars and var.size > 64:
                 encoding[name].update(zlib=True, complevel=4)
+    problem = utf8_problem(os.path.abspath(os.fspath(path)))
+    if problem:
+        raise TargetError(f"cannot write the run file {os.fspath(path)!r}: {problem}")
     with atomic_path(path) as tmp:
         try:
             stored.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
@@ -163,13 +167,14 @@ def open_run(path, verify=True):
         problem = _check_trailer(path)
         if problem:
             raise CorruptFileError(f"run file {path!r} is corrupt or truncated: {problem}; delete it and write it again "
-                                   "(or read a file of another program with open_run(path, verify=False))", path)
+                                   "(or read a file of another program with open_run(path, verify=False))", path, reason=problem)
     try:
         with xr.open_dataset(path, engine="netcdf4") as opened:
             ds = opened.load()
     except Exception as err:  # noqa: BLE001 - any failure to decode is a corrupt file
         raise CorruptFileError(
             f"run file {path!r} is corrupt or truncated, it cannot be read ({type(err).__name__}: {err}); delete it and write it again", path,
+            reason=f"it cannot be read as netCDF ({type(err).__name__}: {err})",
         ) from err
     stored = ds.attrs.pop(CHECKSUM_ATTR, None)
     if verify:
@@ -177,10 +182,12 @@ def open_run(path, verify=True):
             raise CorruptFileError(
                 f"run file {path!r} has no content checksum (written by another program or an older granular-gas); "
                 "write it again, or read it with open_run(path, verify=False)", path,
+                reason="it has no content checksum (written by another program or an older granular-gas)",
             )
         if content_digest(ds) != stored:
             raise CorruptFileError(
                 f"run file {path!r} is corrupt: its contents do not match the checksum written with them; delete it and write it again", path,
+                reason="its contents do not match the checksum written with them",
             )
     ds.encoding[CHECKSUM_ATTR] = stored
     return ds

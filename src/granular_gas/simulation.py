@@ -64,6 +64,9 @@ def simulate(progress=False, **parameters):
             raise ParameterError(str(err)) from None
     elif parameters:
         raise ParameterError("give either params=RunParameters(...) or keyword parameters, not both")
+    elif not isinstance(params, RunParameters):
+        raise ParameterError(f"params must be a RunParameters (granular_gas.RunParameters(n=..., ...)); got a "
+                             f"{type(params).__name__} (for a dict, call simulate(**params))")
     return dataset(Run(params, progress=progress).execute())
 
 
