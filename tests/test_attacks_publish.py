@@ -64,9 +64,18 @@ def test_a_publish_writes_the_gallery_and_only_a_flag_under_the_outdir(project):
     assert (project / "out" / "published.flag").exists()
 
 
-@pytest.mark.parametrize("outdir", ["docs", "docs/figures", "src", "workflow/rules", "README.md"])
+@pytest.mark.parametrize("outdir", ["docs", "workflow/rules"])
 def test_an_outdir_over_tracked_files_is_refused_before_any_job(project, outdir):
     proc = snakemake(project, "-n", "--config", f"outdir={outdir}", check=False)
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0, out
     assert "outdir" in out and "tracked" in out, out[-2000:]
+
+
+def test_which_outdirs_hold_tracked_files():
+    from granular_gas.workflow import outdir_problem
+
+    for ok in ("results", "results/quick", "out", "/tmp/granular-gas-elsewhere"):
+        assert outdir_problem(ok, root=ROOT) is None, ok
+    for bad in ("docs", "docs/figures", "src/granular_gas", "tests", "README.md", str(ROOT), str(ROOT.parent)):
+        assert outdir_problem(bad, root=ROOT), bad
