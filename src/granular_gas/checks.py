@@ -99,7 +99,10 @@ def memory_limit():
         if text.lower() in ("none", "off", "0", "inf", "unlimited"):
             return None, MEMORY_ENV
         try:
-            return _parse_bytes(text), MEMORY_ENV
+            limit = _parse_bytes(text)
+            if not limit > 0:
+                raise ValueError(text)
+            return limit, MEMORY_ENV
         except ValueError:
             raise ParameterError(f"{MEMORY_ENV} must be a number of bytes (e.g. 64G, 5e11) or 'none'; got {text!r}") from None
     try:
@@ -124,16 +127,29 @@ def estimated_memory(n, snapshots=0):
     return MEMORY_BASE + n * (MEMORY_PER_GRAIN + MEMORY_PER_GRAIN_SNAPSHOT * snapshots)
 
 
-def check_memory(n, snapshots):
+# a histogram's counts are held as a list of arrays, stacked, and described: 3 copies of 8 B
+MEMORY_PER_HISTOGRAM_BIN = 24.0
+
+
+def check_memory(n, snapshots, histogram_bins=0, histograms=0):
     """Raise :class:`ParameterError` if a run of n grains with this many snapshots
-    needs more memory than this machine (or ``$GRANULAR_GAS_MEMORY_LIMIT``) allows."""
+    (and histograms of this many bins) needs more memory than this machine (or
+    ``$GRANULAR_GAS_MEMORY_LIMIT``) allows."""
     limit, where = memory_limit()
     if limit is None:
         return
     k = snapshots
-    need = estimated_memory(n, k)
+    counts = MEMORY_PER_HISTOGRAM_BIN * (histogram_bins + 2) * histograms
+    need = estimated_memory(n, k) + counts
     if need <= limit:
         return
+    if counts > estimated_memory(n, k):
+        raise ParameterError(
+            f"histogram_bins times the number of histogram_tau values must be at most "
+            f"{max(0, int((limit - estimated_memory(n, k)) / MEMORY_PER_HISTOGRAM_BIN)):,} on this machine; got "
+            f"{histogram_bins:,} x {histograms:,}, which needs about {counts / 1e9:.3g} GB ({MEMORY_PER_HISTOGRAM_BIN:g} B "
+            f"per bin and histogram) and {where} is {limit / 1e9:.3g} GB (set {MEMORY_ENV} to allow more)"
+        )
     per = MEMORY_PER_GRAIN + MEMORY_PER_GRAIN_SNAPSHOT * k
     n_max = max(0, int((limit - MEMORY_BASE) / per))
     with_snaps = f" with {k} snapshots" if k else ""

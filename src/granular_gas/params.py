@@ -166,7 +166,7 @@ class RunParameters:
         for name in ("record_tau", "snapshot_tau", "histogram_tau", "moments_tau"):
             set_(name, tau_grid(name, getattr(self, name), tau_end))
             self._check_distinct_collisions(name)
-        check_memory(self.n, len(self.snapshot_tau))
+        check_memory(self.n, len(self.snapshot_tau), self.histogram_bins, len(self.histogram_tau))
 
     def _check_distinct_collisions(self, name):
         """Each value of a grid is observed at collision ceil(tau n / 2) (as the

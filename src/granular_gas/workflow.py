@@ -224,8 +224,8 @@ def outdir_problem(outdir, root="."):
     import os
     import subprocess
 
-    root = os.path.abspath(root)
-    target = os.path.abspath(os.path.join(root, outdir))
+    root = os.path.realpath(root)
+    target = os.path.realpath(os.path.join(root, outdir))  # a symbolic link can lead into the project
     rel = os.path.relpath(target, root)
     if rel == os.curdir or rel.split(os.sep)[0] == os.pardir and os.path.commonpath([root, target]) == target:
         return f"outdir {outdir!r} is the project folder or one of its parents, which hold its tracked files"
