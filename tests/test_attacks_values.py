@@ -109,3 +109,10 @@ def test_0d_arrays_are_numbers():
     with pytest.raises(ParameterError) as info:
         RunParameters(n=10, tau_end=1, alpha=np.array(1.5))
     assert str(info.value) == "alpha must be in (0, 1]; got 1.5"
+
+
+def test_a_long_run_of_values_on_one_collision_is_shown_short():
+    with pytest.raises(ParameterError) as info:
+        RunParameters(n=10, tau_end=1, record_tau=np.linspace(0, 1, 1_000_000))
+    assert len(str(info.value)) < 400 and "more, all at collision 1" in str(info.value)
+    RunParameters(n=4_000_000, length=4e6, tau_end=1, record_tau=np.linspace(0, 1, 1_000_000))  # 1e-6 apart, 2/n = 5e-7

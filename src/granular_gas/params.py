@@ -181,10 +181,11 @@ class RunParameters:
             j = i + 1
             while j + 1 < grid.size and counts[j + 1] == counts[i]:
                 j += 1
-            values = [f"{t:g}" for t in grid[i : j + 1]]
-            shown = ", ".join(values[:-1]) + " and " + values[-1]
-            fail(name, f"values on distinct collisions ceil(tau n / 2), so about 2/n = {2.0 / self.n:.3g} at n = {self.n} "
-                 f"apart or more (one record per collision)", f"{shown}, all at collision {int(counts[i])}")
+            values = [f"{t:g}" for t in grid[i : min(j + 1, i + 5)]]
+            more = j + 1 - i - len(values)
+            shown = ", ".join(values[:-1]) + " and " + values[-1] if not more else ", ".join(values) + f" and {more:,} more"
+            fail(name, f"values on distinct collisions ceil(tau n / 2) (one record per collision: about 2/n = {2.0 / self.n:.3g} "
+                 f"at n = {self.n} apart)", f"{shown}, all at collision {int(counts[i])}")
 
     def _check_length(self):
         n = self.n if self.x0 is None else np.size(self.x0)
