@@ -271,16 +271,17 @@ def atomic_path(path):
     try:
         lock = _open_directory(directory)
     except OSError:  # an unreadable directory: no lock, so no cleanup either
-        yield from _write(target, directory)
-        return
+        lock = None
     try:
-        if _lock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB):
-            _remove_stale(target)
-        # held while the temporary file exists: the cleanup of other writers leaves it alone
-        _lock(lock, fcntl.LOCK_SH)
+        if lock is not None:
+            if _lock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB):
+                _remove_stale(target)
+            # held while the temporary file exists: the cleanup of other writers leaves it alone
+            _lock(lock, fcntl.LOCK_SH)
         yield from _write(target, directory)
     finally:
-        os.close(lock)
+        if lock is not None:
+            os.close(lock)
 
 
 def _write(target, directory):
