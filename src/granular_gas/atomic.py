@@ -21,8 +21,14 @@ signal re-delivered (``KeyboardInterrupt`` for SIGINT; SIGTERM then ends the
 process as it would have).  A second signal during the same write ends the
 process at once (the signal's default action, in the kernel).
 SIGKILL cannot be caught: it leaves the temporary file, which the next write
-of the same target on the same host removes (its process is gone), and which
-is otherwise harmless (``find DIR -name '.*.tmp' -mmin +60 -delete``).
+of the same target on the same host removes once no writer is at work in that
+directory, and which is otherwise harmless (``find DIR -name '.*.tmp' -mmin
++60 -delete``).  Liveness is a lock, not a PID (PIDs are per namespace: two
+containers sharing a host name and a volume see different processes): every
+writer holds a shared ``flock`` on the target's directory while its temporary
+file exists, and the cleanup removes files only while it holds the exclusive
+lock, which no live writer in any namespace of this kernel allows.  Where the
+file system has no such locks, nothing is removed.
 
 New files get the mode the umask gives (``0o666 & ~umask``, as ``open``
 does); a replaced file keeps its mode.
@@ -32,6 +38,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import fcntl
 import glob
 import os
 import secrets
@@ -60,23 +67,22 @@ def temporary_name(target):
     return os.path.join(directory, f".{base}.{_host()}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
 
 
-def _pid_alive(pid):
+def _open_directory(directory):
+    return os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+
+
+def _lock(fd, how):
+    """``flock(fd, how)``; False if it is held elsewhere or the file system has no locks."""
     try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
+        fcntl.flock(fd, how)
+    except OSError:
         return False
-    except PermissionError:
-        return True
     return True
 
 
-def clean_stale(path):
-    """Remove temporary files of ``path`` left by dead processes on this host.
-
-    Returns the removed names.  Temporary files of live processes, or of
-    other hosts (a shared file system), are left alone.
-    """
-    target = os.path.abspath(os.fspath(path))
+def _remove_stale(target):
+    """Remove this host's temporary files of ``target``; the caller holds the
+    directory's exclusive lock, so none of them has a live writer."""
     directory, base = os.path.split(target)
     prefix = os.path.join(directory, f".{base}.")
     removed = []
@@ -84,22 +90,77 @@ def clean_stale(path):
         parts = name[len(prefix) : -len(".tmp")].rsplit(".", 2)
         if len(parts) != 3 or parts[0] != _host() or not parts[1].isdigit():
             continue
-        pid = int(parts[1])
-        if pid == os.getpid() or _pid_alive(pid):
-            continue
         with contextlib.suppress(FileNotFoundError):
             os.remove(name)
             removed.append(name)
     return removed
 
 
-def check_target(path, what="output"):
+def clean_stale(path):
+    """Remove temporary files of ``path`` left by dead writers on this host.
+
+    Returns the removed names.  While any writer holds its lock on the
+    directory (see the module docstring), nothing is removed; temporary files
+    of other hosts (a shared file system) are always left alone.
+    """
+    target = os.path.abspath(os.fspath(path))
+    try:
+        fd = _open_directory(os.path.dirname(target))
+    except OSError:
+        return []
+    try:
+        if not _lock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB):
+            return []
+        return _remove_stale(target)
+    finally:
+        os.close(fd)
+
+
+def _check_name_lengths(target, ancestor, what, text):
+    """Every name to be created, the temporary one included, within the file system's limit."""
+    try:
+        limit = os.pathconf(ancestor, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    directory, base = os.path.split(target)
+    for component in os.path.relpath(directory, ancestor).split(os.sep):
+        if component != os.curdir and len(os.fsencode(component)) > limit:
+            raise TargetError(f"{what} {text!r} cannot be created: the folder name {component[:40]!r}... is longer than "
+                              f"this file system's {limit} bytes")
+    extra = len(os.fsencode(os.path.basename(temporary_name(target)))) - len(os.fsencode(base))
+    if len(os.fsencode(base)) + extra > limit:
+        raise TargetError(
+            f"{what} {text!r}: the file name is too long: {len(os.fsencode(base))} bytes, at most {limit - extra} here "
+            f"(this file system allows {limit} bytes per name, and the temporary file written first, "
+            f"'.NAME.{_host()}.{os.getpid()}.RANDOM.tmp', adds {extra})"
+        )
+
+
+def utf8_problem(target):
+    """Why the C libraries that take names as UTF-8 (netCDF) would write ``target`` elsewhere or fail, or None.
+
+    Python passes names to the file system in the locale's encoding; where
+    that is not UTF-8, or the name holds bytes that are not (surrogates),
+    the two differ.
+    """
+    try:
+        same = target.encode("utf-8") == os.fsencode(target)
+    except UnicodeEncodeError:
+        same = False
+    if same:
+        return None
+    return (f"the name is not the same in UTF-8, which the netCDF library takes, and in this locale's encoding "
+            f"({sys.getfilesystemencoding()}); use a UTF-8 locale (LC_ALL=C.UTF-8) or an ASCII name")
+
+
+def check_target(path, what="output", utf8=False):
     """Refuse, before any work, an output path that cannot be written.
 
     ``path`` must be non-empty, not a directory, and its directory must exist
     (or be creatable: its nearest existing ancestor is a writable directory).
     Writability is probed by creating and removing a file, which is right for
-    root, ACLs and read-only mounts alike.  Raises :class:`TargetError`.
+    root, ACLs and read-only mounts alike.  ``utf8``: the path must also be
+    the same in UTF-8 (for netCDF, see :func:`utf8_problem`).  Raises :class:`TargetError`.
     Returns the absolute path.
     """
     text = os.fspath(path) if path is not None else ""
@@ -115,6 +176,9 @@ def check_target(path, what="output"):
         ancestor = os.path.dirname(ancestor)
     if not os.path.isdir(ancestor):
         raise TargetError(f"{what} {text!r} cannot be created: {ancestor!r} is not a directory")
+    _check_name_lengths(target, ancestor, what, text)
+    if utf8 and utf8_problem(target):
+        raise TargetError(f"{what} {text!r} cannot be written: {utf8_problem(target)}")
     probe = os.path.join(ancestor, f".granular-gas-probe.{os.getpid()}.{secrets.token_hex(4)}")
     try:
         os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
@@ -199,8 +263,28 @@ def atomic_path(path):
     if os.path.isdir(target):
         raise TargetError(f"output must name a file, not a directory; got {text!r}")
     directory = os.path.dirname(target)
+    ancestor = directory
+    while not os.path.lexists(ancestor):
+        ancestor = os.path.dirname(ancestor)
+    _check_name_lengths(target, ancestor, "output", text)
     os.makedirs(directory, exist_ok=True)
-    clean_stale(target)
+    try:
+        lock = _open_directory(directory)
+    except OSError:  # an unreadable directory: no lock, so no cleanup either
+        lock = None
+    try:
+        if lock is not None:
+            if _lock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB):
+                _remove_stale(target)
+            # held while the temporary file exists: the cleanup of other writers leaves it alone
+            _lock(lock, fcntl.LOCK_SH)
+        yield from _write(target, directory)
+    finally:
+        if lock is not None:
+            os.close(lock)
+
+
+def _write(target, directory):
     tmp = temporary_name(target)
     deferred = _Deferred(tmp)
     try:

@@ -27,6 +27,8 @@ V_MAX_MIN = FLOAT_MIN * 2.0**53
 # units, where speeds are about 1) 2^53 times shorter are still normal floats
 # (at L/n = 2^-1022 the engine spins on subnormal times)
 GAP_MIN = FLOAT_MIN * 2.0**53
+# the histogram's bin edges span 2 r: kept a factor of 2 inside the float range
+HISTOGRAM_RANGE_MAX = FLOAT_MAX / 4
 # a Gaussian start is bounded by 10 standard deviations (P < 2e-23 per grain)
 GAUSS_SIGMAS = 10.0
 # tau = 2N/n is computed in floats: the collision count N stays exact below 2^53
@@ -47,15 +49,24 @@ class ParameterError(ValueError):
 
 
 def fail(name, allowed, value):
-    raise ParameterError(f"{name} must be {allowed}; got {value!r}")
+    raise ParameterError(f"{name} must be {allowed}; got {_scalar(value)!r}")
+
+
+def _scalar(value):
+    """A 0-d array as its number (``np.array(0.9)`` is 0.9); anything else as it is."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        return value.item()
+    return value
 
 
 def is_real(value):
-    """A real number, not a bool or a string (numpy scalars included)."""
-    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+    """A real number, not a bool, a string or a time (numpy scalars and 0-d arrays included)."""
+    value = _scalar(value)
+    return (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_, np.timedelta64, np.datetime64)))
 
 
 def finite(name, value, allowed="a finite number"):
+    value = _scalar(value)
     if not is_real(value):
         fail(name, allowed, value)
     f = float(value)
@@ -88,7 +99,10 @@ def memory_limit():
         if text.lower() in ("none", "off", "0", "inf", "unlimited"):
             return None, MEMORY_ENV
         try:
-            return _parse_bytes(text), MEMORY_ENV
+            limit = _parse_bytes(text)
+            if not limit > 0:
+                raise ValueError(text)
+            return limit, MEMORY_ENV
         except ValueError:
             raise ParameterError(f"{MEMORY_ENV} must be a number of bytes (e.g. 64G, 5e11) or 'none'; got {text!r}") from None
     try:
@@ -113,16 +127,29 @@ def estimated_memory(n, snapshots=0):
     return MEMORY_BASE + n * (MEMORY_PER_GRAIN + MEMORY_PER_GRAIN_SNAPSHOT * snapshots)
 
 
-def check_memory(n, snapshots):
+# a histogram's counts are held as a list of arrays, stacked, and described: 3 copies of 8 B
+MEMORY_PER_HISTOGRAM_BIN = 24.0
+
+
+def check_memory(n, snapshots, histogram_bins=0, histograms=0):
     """Raise :class:`ParameterError` if a run of n grains with this many snapshots
-    needs more memory than this machine (or ``$GRANULAR_GAS_MEMORY_LIMIT``) allows."""
+    (and histograms of this many bins) needs more memory than this machine (or
+    ``$GRANULAR_GAS_MEMORY_LIMIT``) allows."""
     limit, where = memory_limit()
     if limit is None:
         return
     k = snapshots
-    need = estimated_memory(n, k)
+    counts = MEMORY_PER_HISTOGRAM_BIN * (histogram_bins + 2) * histograms
+    need = estimated_memory(n, k) + counts
     if need <= limit:
         return
+    if counts > estimated_memory(n, k):
+        raise ParameterError(
+            f"histogram_bins times the number of histogram_tau values must be at most "
+            f"{max(0, int((limit - estimated_memory(n, k)) / MEMORY_PER_HISTOGRAM_BIN)):,} on this machine; got "
+            f"{histogram_bins:,} x {histograms:,}, which needs about {counts / 1e9:.3g} GB ({MEMORY_PER_HISTOGRAM_BIN:g} B "
+            f"per bin and histogram) and {where} is {limit / 1e9:.3g} GB (set {MEMORY_ENV} to allow more)"
+        )
     per = MEMORY_PER_GRAIN + MEMORY_PER_GRAIN_SNAPSHOT * k
     n_max = max(0, int((limit - MEMORY_BASE) / per))
     with_snaps = f" with {k} snapshots" if k else ""
@@ -143,6 +170,7 @@ def positive(name, value):
 def integer(name, value, lo, hi=None):
     """An integer (or a float with an integer value) in [lo, hi]."""
     allowed = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
+    value = _scalar(value)
     if not is_real(value):
         fail(name, allowed, value)
     if isinstance(value, numbers.Integral):
@@ -181,7 +209,7 @@ def tau_grid(name, values, tau_end):
         arr = np.atleast_1d(np.asarray(values))
     except (TypeError, ValueError):
         arr = np.atleast_1d(np.asarray(values, dtype=object))
-    if arr.dtype.kind == "b":
+    if arr.dtype.kind in "bmM":  # booleans, times and dates are no tau values
         fail(name, allowed, values)
     if arr.ndim != 1:
         fail(name, allowed, f"an array of shape {arr.shape}")

@@ -28,6 +28,15 @@ def _terminate(signum, frame):
     raise Terminated
 
 
+def report(line):
+    """Print ``line`` on stderr, ignoring a failing stderr (a full disk, a closed pipe):
+    a message is never a reason to lose the run (as ``driver.report``, which imports numba)."""
+    try:
+        print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
 def parse_grid(text):
     """A tau grid: ``"0:20:0.5"`` (start:stop:step, stop included) or ``"1,2,5"``."""
     text = text.strip()
@@ -123,7 +132,9 @@ def _parameters(args):
         try:
             ds = open_run(args.restart)
         except (OSError, ValueError) as err:
-            raise ParameterError(f"restart must be a readable, intact run file; got {args.restart!r} ({err})") from None
+            # the file may be another program's: say what is wrong, not what to do with it
+            why = getattr(err, "reason", None) or getattr(err, "strerror", None) or str(err)
+            raise ParameterError(f"restart must name a run file written with --final-state; {args.restart!r} is not one: {why}") from None
         if "x_final" not in ds or "v_final" not in ds:
             raise ParameterError(f"restart must name a file written with --final-state; {args.restart!r} has no x_final/v_final")
         kw["x0"] = ds["x_final"].values
@@ -135,9 +146,9 @@ def _parameters(args):
 def _simulate(args):
     try:
         params = _parameters(args)
-        check_target(args.out, "out")
+        check_target(args.out, "out", utf8=True)
     except (ParameterError, TargetError) as err:
-        print(f"granular-gas: error: {err}", file=sys.stderr)
+        report(f"granular-gas: error: {err}")
         return 2
     from .simulation import simulate
     from .runfile import write_netcdf
@@ -146,18 +157,33 @@ def _simulate(args):
     try:
         write_netcdf(ds, args.out)
     except OSError as err:
-        print(f"granular-gas: error: could not write {args.out!r} ({err}); nothing was written, an old file is unchanged", file=sys.stderr)
+        report(f"granular-gas: error: could not write {args.out!r} ({err}); nothing was written, an old file is unchanged")
         return 1
     if not args.quiet:
-        print(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}", file=sys.stderr)
+        report(f"granular-gas: {ds.attrs['status']}: {ds.attrs['status_message']}; wrote {args.out}")
     if ds.attrs["status"] == "collapsed":
-        print("granular-gas: hint: to run past it, add --regularization tc --t-c 1e-8 (or --regularization cutoff --delta 1e-4),"
-              " or --on-collapse continue", file=sys.stderr)
+        report("granular-gas: hint: to run past it, add --regularization tc --t-c 1e-8 (or --regularization cutoff --delta 1e-4),"
+               " or --on-collapse continue")
     return 0
 
 
+GRID_OPTIONS = ("--record-tau", "--snapshot-tau", "--histogram-tau", "--moments-tau")
+
+
+def _grid_values_attached(argv):
+    """``--record-tau -0.5:1:0.5`` as ``--record-tau=-0.5:1:0.5``: argparse takes a
+    value that starts with '-' and is not a plain number for an option, and would
+    say "expected one argument" instead of what is wrong with the grid."""
+    out = list(argv)
+    for i in range(len(out) - 2, -1, -1):
+        if out[i] in GRID_OPTIONS and out[i + 1][:1] == "-" and out[i + 1][1:2] in "0123456789.":
+            out[i : i + 2] = [f"{out[i]}={out[i + 1]}"]
+    return out
+
+
 def main(argv=None):
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser().parse_args(_grid_values_attached(argv))
     if args.command != "simulate":
         return 2
     previous = signal.signal(signal.SIGTERM, _terminate)
@@ -165,7 +191,7 @@ def main(argv=None):
         return _simulate(args)
     except KeyboardInterrupt as err:
         what = "terminated (SIGTERM)" if isinstance(err, Terminated) else "interrupted"
-        print(f"granular-gas: {what}; {args.out} not written (an old file is unchanged)", file=sys.stderr)
+        report(f"granular-gas: {what}; {args.out} not written (an old file is unchanged)")
         return 143 if isinstance(err, Terminated) else 130
     finally:
         signal.signal(signal.SIGTERM, previous)

@@ -37,6 +37,9 @@ RENORM_BELOW = 2.0**-8
 # progress reports are never held up by more than a fraction of a second.
 CHUNK_SECONDS = 0.1
 
+# seconds between progress reports on stderr
+PROGRESS_SECONDS = 2.0
+
 
 # Set it to stop every run of this process at its next chunk: for programs that run
 # simulations in threads, which no signal reaches (the workflow sets it on Ctrl-C).
@@ -52,18 +55,29 @@ def collisions_at(tau, n):
     return int(math.ceil(tau * n / 2.0 - 1e-9))
 
 
-def missing_records(params, collisions):
+def missing_records(params, collisions, observed=None):
     """What was asked for but not recorded because the run stopped after this
-    many collisions: ['snapshots at tau 40', ...]."""
+    many collisions (or, given ``observed``, the collision counts at which it
+    observed: a run that never started observes nothing): ['snapshots at tau 40', ...]."""
     p = params
     out = []
     for what, grid in (("temperature records", p.record_tau), ("snapshots", p.snapshot_tau),
                        ("histograms", p.histogram_tau), ("moments", p.moments_tau)):
-        lost = [t for t in grid if collisions_at(t, p.n) > collisions]
+        lost = [t for t in grid if collisions_at(t, p.n) > collisions or (observed is not None and collisions_at(t, p.n) not in observed)]
         if lost:
             shown = ", ".join(f"{t:g}" for t in lost[:5]) + (f" and {len(lost) - 5} more" if len(lost) > 5 else "")
             out.append(f"{what} at tau {shown}")
     return out
+
+
+def report(line):
+    """Print ``line`` on stderr; False if stderr fails (a full disk, a closed
+    pipe): progress is a courtesy, never a reason to lose the run."""
+    try:
+        print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):  # ValueError: stderr closed
+        return False
+    return True
 
 
 class Run:
@@ -81,6 +95,7 @@ class Run:
         self.histogram_edges = O.histogram_edges(params.histogram_range, params.histogram_bins)
         self.collapse = None
         self.status = None
+        self.observed = set()  # collision counts at which the run observed
         self.events = 0
         self.run_seconds = 0.0
         self.cpu_seconds = 0.0
@@ -89,6 +104,7 @@ class Run:
     def _observe(self, n_now, wanted):
         st = self.state
         tau = 2.0 * n_now / self.n
+        self.observed.add(n_now)
         if "record" in wanted:
             r = self.records
             r["tau"].append(tau)
@@ -171,6 +187,9 @@ class Run:
 
         if p.tau_end is not None and p.t_end is None and self.n == 1 and p.tau_end > 0:
             self.status = "tau_unreachable"
+            if points and points[0] == 0:  # the start itself is observable
+                self._observe(0, plan[0])
+                next_point = 1
         if not st.finite_start:
             self.status = "non_finite"
         while self.status is None:
@@ -219,10 +238,10 @@ class Run:
             now = time.perf_counter()
             if p.wall_time is not None and now - start >= p.wall_time and self.status is None:
                 self.status = "wall_time"
-            if self.progress and now - last_report > 2.0:
+            if self.progress and now - last_report > PROGRESS_SECONDS:
                 last_report = now
                 rate = self.events / max(now - start, 1e-9)
-                print(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}", file=sys.stderr, flush=True)
+                self.progress = report(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}")
         self.run_seconds = time.perf_counter() - start
         self.cpu_seconds = time.thread_time() - cpu_start
         st.close_epoch(finite=self.status != "non_finite")
@@ -272,7 +291,7 @@ class Run:
             x_final=x_final,
             v_final=v_final,
             collapse=collapse,
-            missing_records=tuple(missing_records(p, ncoll)),
+            missing_records=tuple(missing_records(p, ncoll, self.observed)),
             collisions=ncoll,
             wall_hits=nwall,
             zero_time_collisions=int(st.es[L.E_NZERO]),

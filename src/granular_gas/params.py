@@ -26,7 +26,7 @@ from typing import Optional
 import numpy as np
 
 from .checks import (
-    COLLISIONS_MAX, FLOAT_MAX, GAP_MIN, GAUSS_SIGMAS, LENGTH_MAX, N_MAX, V_MAX_MIN, ParameterError,
+    COLLISIONS_MAX, FLOAT_MAX, GAP_MIN, GAUSS_SIGMAS, HISTOGRAM_RANGE_MAX, LENGTH_MAX, N_MAX, V_MAX_MIN, ParameterError,
     bounded, check_memory, choice, fail, finite, flag, integer, is_real, positive, tau_grid,
 )
 
@@ -97,7 +97,10 @@ class RunParameters:
         set_("seed", integer("seed", self.seed, 0, 2**63 - 1))
         set_("collapse_run", integer("collapse_run", self.collapse_run, 2, 2**31))
         set_("histogram_bins", integer("histogram_bins", self.histogram_bins, 1, 100_000))
-        set_("histogram_range", positive("histogram_range", self.histogram_range))
+        set_("histogram_range", bounded(
+            "histogram_range", self.histogram_range, 0.0, HISTOGRAM_RANGE_MAX,
+            f"a finite number > 0 and at most 1.8e308 / 4 = {HISTOGRAM_RANGE_MAX:.3g} (the bin edges span 2 r and "
+            "stay in the float range; |v/sqrt(T)| never exceeds sqrt(n))", lo_open=True))
         set_("final_state", flag("final_state", self.final_state))
 
         if (self.x0 is None) != (self.v0 is None):
@@ -162,7 +165,27 @@ class RunParameters:
 
         for name in ("record_tau", "snapshot_tau", "histogram_tau", "moments_tau"):
             set_(name, tau_grid(name, getattr(self, name), tau_end))
-        check_memory(self.n, len(self.snapshot_tau))
+            self._check_distinct_collisions(name)
+        check_memory(self.n, len(self.snapshot_tau), self.histogram_bins, len(self.histogram_tau))
+
+    def _check_distinct_collisions(self, name):
+        """Each value of a grid is observed at collision ceil(tau n / 2) (as the
+        driver's ``collisions_at``): values sharing one would give one record."""
+        grid = np.asarray(getattr(self, name), dtype=float)
+        if grid.size < 2:
+            return
+        counts = np.ceil(grid * self.n / 2.0 - 1e-9)
+        same = np.flatnonzero(counts[1:] == counts[:-1])
+        if same.size:
+            i = int(same[0])
+            j = i + 1
+            while j + 1 < grid.size and counts[j + 1] == counts[i]:
+                j += 1
+            values = [f"{t:g}" for t in grid[i : min(j + 1, i + 5)]]
+            more = j + 1 - i - len(values)
+            shown = ", ".join(values[:-1]) + " and " + values[-1] if not more else ", ".join(values) + f" and {more:,} more"
+            fail(name, f"values on distinct collisions ceil(tau n / 2) (one record per collision: about 2/n = {2.0 / self.n:.3g} "
+                 f"at n = {self.n} apart)", f"{shown}, all at collision {int(counts[i])}")
 
     def _check_length(self):
         n = self.n if self.x0 is None else np.size(self.x0)
@@ -176,8 +199,12 @@ class RunParameters:
     def _check_initial_state(self):
         arrays = []
         for name in ("x0", "v0"):
+            given = getattr(self, name)
+            if np.ma.is_masked(given):  # np.asarray would drop the mask and use the hidden values
+                fail(name, "an array without masked values (fill them, or give the unmasked grains only)",
+                     f"{int(np.ma.count_masked(given))} masked values")
             try:
-                raw = np.asarray(getattr(self, name))
+                raw = np.asarray(np.ma.getdata(given) if np.ma.isMaskedArray(given) else given)
             except (TypeError, ValueError):
                 fail("x0 and v0", "1-d arrays of numbers", f"{name} not an array")
             numeric = raw.dtype.kind in "iuf" or (raw.dtype.kind == "O" and all(is_real(x) for x in raw.ravel()))

@@ -62,6 +62,32 @@ def install_stop_on_interrupt():
     signal.signal(signal.SIGINT, interrupt)
 
 
+def install_stop_on_terminate():
+    """Make SIGTERM (schedulers, ``timeout``, ``kill``) stop the running jobs as Ctrl-C does.
+
+    Snakemake's scheduler installs its own SIGTERM handler when it starts,
+    which waits for every running job (hours for a long run) and then
+    reports failure: call this after it (the workflow's ``onstart``).  The
+    runs are asked to stop at their next chunk, then Snakemake's handler
+    runs.  Only in the main thread.
+    """
+    from ..driver import INTERRUPT
+
+    if threading.current_thread() is not threading.main_thread():
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+
+    def terminate(signum, frame):
+        INTERRUPT.set()
+        if callable(previous):
+            previous(signum, frame)
+        elif previous == signal.SIG_DFL:
+            signal.signal(signum, signal.SIG_DFL)
+            signal.raise_signal(signum)
+
+    signal.signal(signal.SIGTERM, terminate)
+
+
 @contextmanager
 def _job_log(path):
     """This thread's log lines (of this package) to the rule's log file."""
@@ -198,21 +224,30 @@ def timings(smk):
 
 
 def publish(smk):
-    """Copy the PNGs into the committed gallery and splice the block into the README."""
+    """Copy the PNGs into the committed gallery and splice the block into the README.
+
+    The gallery is no output of the rule (Snakemake would delete it when the
+    job fails): every file is prepared first, under a temporary name, and
+    renamed only when all of them are complete, so a failure changes nothing.
+    """
+    import contextlib
     import os
 
     from ..atomic import atomic_path
     from ..report import splice
 
-    for src, dst in zip(_files(smk.input.figures), _files(smk.output.gallery)):
-        os.makedirs(os.path.dirname(dst), exist_ok=True)
-        with atomic_path(dst) as tmp:
-            shutil.copyfile(src, tmp)
     with open(smk.input.block) as fh:
         block = fh.read().rstrip("\n")
     with open(smk.params.readme) as fh:
-        text = fh.read()
-    write_text(smk.params.readme, splice(text, block))
+        text = splice(fh.read(), block)  # before any file is touched: fails on a README without its markers
+    os.makedirs(smk.params.gallery, exist_ok=True)
+    with contextlib.ExitStack() as stack:
+        for src in _files(smk.input.figures):
+            tmp = stack.enter_context(atomic_path(os.path.join(smk.params.gallery, os.path.basename(src))))
+            shutil.copyfile(src, tmp)
+        tmp = stack.enter_context(atomic_path(smk.params.readme))
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
     write_text(smk.output.flag, "published\n")
 
 
