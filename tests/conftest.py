@@ -41,12 +41,16 @@ def _compile_once(tmp_path_factory):
         gg.warm_up()
 
 
+# tests that share an expensive fixture run on one pytest-xdist worker
+# (--dist loadgroup), so that it is built once; all others go where there is room
+SHARED_FIXTURES = {"quick_workflow": "quick", "bare_workflow": "bare"}  # fixture -> group
+
+
 def pytest_collection_modifyitems(config, items):
-    # the end-to-end tests share one quick run of the workflow (quick_workflow):
-    # under pytest-xdist they all go to one worker (--dist loadgroup)
     for item in items:
-        if item.get_closest_marker("workflow") or item.get_closest_marker("slurm"):
-            item.add_marker(pytest.mark.xdist_group("workflow"))
+        groups = [group for name, group in SHARED_FIXTURES.items() if name in getattr(item, "fixturenames", ())]
+        if groups:
+            item.add_marker(pytest.mark.xdist_group(groups[0]))
 
 
 def three_grain_collisions(alpha, v=(1, 0, -1), left_first=True, limit=100_000):

@@ -321,7 +321,7 @@ def test_a_truncated_or_missing_file_is_named(run_file, tmp_path):
         gg.open_run(tmp_path / "gone.nc")
     # and the command line says so for a restart
     proc = cli("--restart", cut, "--length", 300, "--tau-end", 1, "--out", tmp_path / "r.nc")
-    assert proc.returncode == 2 and "cut.nc" in proc.stderr and "corrupt" in proc.stderr
+    assert proc.returncode == 2 and "cut.nc" in proc.stderr and "truncated" in proc.stderr
 
 
 # -- 8. size guards ----------------------------------------------------------
@@ -346,9 +346,10 @@ def test_tau_end_and_grids_have_caps():
         gg.RunParameters(n=1000, length=1000.0, tau_end=1e15)
     with pytest.raises(ParameterError, match="record_tau must be .* at most 1,000,000"):
         gg.RunParameters(n=10, length=10.0, tau_end=1, record_tau=np.linspace(0, 1, 1_000_001))
-    # linear in the grid's size (about 0.1 s here); a quadratic check would never end
+    # linear in the grid's size (about 0.2 s here); a quadratic check would never end.  Enough
+    # grains that no two of the 10^6 values fall on one collision (which is refused)
     start = time.monotonic()
-    gg.RunParameters(n=10, length=10.0, tau_end=1, record_tau=np.linspace(0, 1, 1_000_000))
+    gg.RunParameters(n=4_000_000, length=4e6, tau_end=1, record_tau=np.linspace(0, 1, 1_000_000))
     assert time.monotonic() - start < 30
 
 

@@ -1,6 +1,7 @@
 """Each study's compute, summarise and render on synthetic inputs with known
 answers (no simulation), and the digests that decide what the workflow reruns."""
 
+import ast
 import math
 
 import numpy as np
@@ -331,25 +332,12 @@ def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):
 def test_the_engine_digest_covers_every_module_a_run_imports():
     # a run's file depends on every package module simulate() imports: a module
     # split out of the run layer must join the engine digest, or editing it
-    # would rerun no simulation
-    import ast
-    import pathlib
-
+    # would rerun no simulation (imports followed by the studies' digest code,
+    # relative and absolute alike)
     from granular_gas.workflow import ENGINE_FILES
 
     def imports(path):
-        """Package modules that ``path`` imports relatively (``from .a import b``: a.py or a/b.py)."""
-        package = pathlib.PurePosixPath(path).parent
-        for node in ast.walk(ast.parse((gs.ROOT / path).read_text())):
-            if isinstance(node, ast.ImportFrom) and node.level:
-                base = package
-                for _ in range(node.level - 1):
-                    base = base.parent
-                stem = base / node.module.replace(".", "/") if node.module else base
-                for candidate in [f"{stem}.py"] + [f"{stem}/{a.name}.py" for a in node.names]:
-                    candidate = candidate.removeprefix("./")
-                    if (gs.ROOT / candidate).is_file():
-                        yield candidate
+        return gs._imports(path, (gs.ROOT / path).read_text())
 
     covered = {p.relative_to(gs.ROOT).as_posix() for pattern in ENGINE_FILES for p in gs.ROOT.glob(pattern)}
     seen, todo = set(), ["__init__.py", "simulation.py"]
@@ -484,3 +472,39 @@ def test_a_series_takes_the_stalled_clock_from_the_runs_own_attributes():
     assert float(s["slow_collapse_tau"].values[0]) == 12.5 and float(s["collapse_tau"].values[0]) == 12.5
     r.attrs.update(slow_collapse_detected=0)
     assert np.isnan(temperature_series([r])["collapse_tau"].values[0])
+
+
+def test_study_sources_are_cut_as_ast_cuts_them():
+    # the digests' source segments, from lines split once, are ast.get_source_segment's
+    import io
+
+    for name in gs.STUDIES:
+        text = (gs.ROOT / "studies" / f"{name}.py").read_text()
+        lines = io.StringIO(text).readlines()
+        for node in ast.parse(text).body:
+            assert gs._segment(lines, node) == (ast.get_source_segment(text, node) or ""), (name, node.lineno)
+
+
+@pytest.mark.parametrize("form", [
+    "from granular_gas.analysis.distributions import grain_kurtosis, pooled_histograms",
+    "import granular_gas.analysis.distributions as _d\ngrain_kurtosis, pooled_histograms = _d.grain_kurtosis, _d.pooled_histograms",
+    "from ..analysis import distributions as _d\ngrain_kurtosis, pooled_histograms = _d.grain_kurtosis, _d.pooled_histograms",
+])
+def test_a_digest_follows_absolute_and_package_imports(tmp_path, monkeypatch, form):
+    # the stale-velocity case: imported absolutely (or as a module of a
+    # package), an edited estimator must still change the study's digest, or
+    # its tables are not rebuilt
+    import shutil
+
+    root = tmp_path / "granular_gas"
+    shutil.copytree(gs.ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(gs, "ROOT", root)
+    study = root / "studies" / "velocity.py"
+    study.write_text(study.read_text().replace("from ..analysis.distributions import grain_kurtosis, pooled_histograms", form))
+    gs.digest.cache_clear()
+    before = gs.digest("velocity", "compute")
+    estimator = root / "analysis" / "distributions.py"
+    estimator.write_text(estimator.read_text().replace("def grain_kurtosis(runs):", "def grain_kurtosis(runs):  # a change"))
+    gs.digest.cache_clear()
+    assert gs.digest("velocity", "compute") != before
+    gs.digest.cache_clear()

@@ -14,7 +14,7 @@ import yaml
 
 pytestmark = pytest.mark.workflow
 
-from conftest import ROOT, planned, restored, snakemake
+from conftest import ROOT, copy_workflow, planned, restored, snakemake
 
 
 @pytest.fixture(scope="module")
@@ -168,3 +168,39 @@ def test_report_contains_every_figure(done):
     assert html, "no report written"
     for f in FIGURES:
         assert f in html
+
+
+def test_a_published_quick_run_repeats_the_first_byte_for_byte(done, tmp_path):
+    """A fresh quick run with publishing on, in a git copy of the project, changes
+    only the gallery and the README's block, each to the very bytes of the
+    session's first quick run: no date, timing, path or machine load leaks into
+    what is published, so a full run republishes the committed files unchanged."""
+    import shutil
+
+    from granular_gas import studies
+
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    copy_workflow(repo)
+    for name in ("README.md", ".gitignore"):
+        shutil.copy(ROOT / name, repo / name)
+    shutil.copytree(ROOT / "docs", repo / "docs")
+    cfg = yaml.safe_load((repo / "quick.yaml").read_text())
+    cfg.update(outdir="results/quick", publish=True)  # an ignored outdir, as the preset's own
+    (repo / "quick.yaml").write_text(yaml.safe_dump(cfg))
+
+    def git(*args):
+        return subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=repo,
+                              capture_output=True, text=True, check=True).stdout
+
+    git("init", "-q")
+    git("add", "-A")
+    git("commit", "-qm", "the project")
+    snakemake(repo)
+    changed = {line[3:] for line in git("status", "--porcelain", "--untracked-files=all").splitlines()}
+    gallery = {f"{stem}.png" for figures in studies.FIGURES.values() for stem, _, _ in figures.values()}
+    assert changed <= {"README.md"} | {f"docs/figures/{name}" for name in gallery}, changed  # nothing else, nothing untracked
+    for name in gallery:
+        assert (repo / "docs" / "figures" / name).read_bytes() == (done / "out" / "figures" / name).read_bytes(), name
+    block = (done / "out" / "readme_block.md").read_text()
+    assert block.strip() and block in (repo / "README.md").read_text()

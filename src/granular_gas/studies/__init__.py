@@ -23,6 +23,7 @@ import ast
 import functools
 import hashlib
 import importlib
+import io
 import pathlib
 
 from ..workflow import ENGINE_FILES
@@ -97,22 +98,46 @@ def module(name):
     return importlib.import_module(f"{__name__}.{name}")
 
 
-def _imports(relative, text):
-    """Package files that the module at ``relative`` imports from the package (relative imports)."""
-    package = pathlib.PurePosixPath(relative).parent
+def _module_files(parts):
+    """The package files that importing module ``parts`` (relative to the package root) runs:
+    each enclosing package's ``__init__.py`` and the module itself (``a/b.py`` or ``a/b/__init__.py``)."""
     found = []
-    for node in ast.walk(ast.parse(text)):
-        if not isinstance(node, ast.ImportFrom) or node.level == 0:
-            continue
-        base = package
-        for _ in range(node.level - 1):
-            base = base.parent
-        names = [node.module.replace(".", "/")] if node.module else [a.name for a in node.names]
-        for name in names:
-            path = (base / name).as_posix().lstrip("./") + ".py"
+    for k in range(1, len(parts) + 1):
+        stem = "/".join(parts[:k])
+        for path in (f"{stem}/__init__.py",) + ((f"{stem}.py",) if k == len(parts) else ()):
             if (ROOT / path).is_file():
                 found.append(path)
     return found
+
+
+def _imports(relative, text):
+    """Package files that the module at ``relative`` imports from the package,
+    relative (``from .a import b``) or absolute (``from granular_gas.a import b``,
+    ``import granular_gas.a.b``) imports alike, at any depth of the code."""
+    package = pathlib.PurePosixPath(relative).parent.parts
+    top = __name__.split(".")[0]
+    found = []
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                parts = alias.name.split(".")
+                if parts[0] == top:
+                    found += _module_files(parts[1:])
+            continue
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level == 0:
+            parts = (node.module or "").split(".")
+            if parts[0] != top:
+                continue
+            base = parts[1:]
+        else:
+            base = list(package[: len(package) - (node.level - 1)] if node.level > 1 else package)
+            base += node.module.split(".") if node.module else []
+        found += _module_files(base)
+        for alias in node.names:  # ``from .a import b``: b may be a module a/b.py
+            found += _module_files(base + [alias.name])
+    return [f for f in dict.fromkeys(found) if f != "__init__.py"]
 
 
 def _closure(relative, text):
@@ -136,14 +161,26 @@ def _study_source(name, step):
     path = ROOT / "studies" / f"{name}.py"
     text = path.read_text()
     others = {f for s, f in STEP_FUNCTIONS.items() if s != step}
+    lines = io.StringIO(text).readlines()
     parts = []
     for node in ast.parse(text).body:
         if isinstance(node, ast.FunctionDef) and node.name in others:
             continue
         if step != "compute" and isinstance(node, ast.FunctionDef) and node.name in ("load", "compute"):
             continue
-        parts.append(ast.get_source_segment(text, node) or "")
+        parts.append(_segment(lines, node))
     return "\n".join(parts)
+
+
+def _segment(lines, node):
+    """``ast.get_source_segment(text, node)`` from the source split into lines once
+    (ast splits the whole source again at every call: seconds per workflow start)."""
+    first, last = node.lineno - 1, node.end_lineno - 1
+    if first == last:
+        return lines[first].encode()[node.col_offset:node.end_col_offset].decode()
+    head = lines[first].encode()[node.col_offset:].decode()
+    tail = lines[last].encode()[:node.end_col_offset].decode()
+    return head + "".join(lines[first + 1:last]) + tail
 
 
 @functools.lru_cache(maxsize=None)
