@@ -108,10 +108,10 @@ def edited(done, relative, change):
         return planned(done)
 
 
-def test_plotting_code_change_reruns_only_figures(done):
+def test_plotting_code_change_reruns_only_the_figures_that_use_it(done):
+    # plots/figures.py draws figures 2-7 only: the other studies' figures stay
     jobs = edited(done, "plots/figures.py", lambda t: t + "\n# a change\n")
-    assert set(PAPER_FIGURE_RULES) <= set(jobs)
-    assert set(jobs) <= {r for r in jobs if r.endswith("_figures")} | {"all"}, jobs
+    assert set(jobs) == set(PAPER_FIGURE_RULES) | {"all"}, jobs
 
 
 def test_a_study_render_reruns_only_the_readme_block(done):

@@ -85,7 +85,7 @@ STEP_SOURCES = {
     "compute": ("theory.py", "studies/tables.py"),
     "summarise": ("theory.py",),
     "render": ("theory.py", "report.py"),
-    "plot": ("plots/*.py", "theory.py"),
+    "plot": ("plots/__init__.py", "plots/style.py", "theory.py"),
 }
 ENGINE_SOURCES = tuple(pattern.removesuffix("*.py") for pattern in ENGINE_FILES)  # path prefixes
 
@@ -172,6 +172,18 @@ def _study_source(name, step):
     return "\n".join(parts)
 
 
+def _used_imports(source):
+    """The import statements of ``source`` that bind a name its other code uses,
+    with that code (a step's function and the module's shared code): the
+    imports a summarise, render or plot step depends on, not those of compute."""
+    tree = ast.parse(source)
+    is_import = lambda node: isinstance(node, (ast.Import, ast.ImportFrom))  # noqa: E731
+    code = [node for node in tree.body if not is_import(node)]
+    used = {n.id for node in code for n in ast.walk(node) if isinstance(n, ast.Name)}
+    kept = [node for node in tree.body if is_import(node) and any((a.asname or a.name).split(".")[0] in used for a in node.names)]
+    return "\n".join(ast.unparse(node) for node in kept + code)
+
+
 def _segment(lines, node):
     """``ast.get_source_segment(text, node)`` from the source split into lines once
     (ast splits the whole source again at every call: seconds per workflow start)."""
@@ -194,8 +206,7 @@ def digest(name, step):
     """
     source = _study_source(name, step)
     files = {p.relative_to(ROOT).as_posix() for pattern in STEP_SOURCES[step] for p in ROOT.glob(pattern)}
-    if step == "compute":
-        files.update(_closure(f"studies/{name}.py", source))
+    files.update(_closure(f"studies/{name}.py", _used_imports(source) if step != "compute" else source))
     h = hashlib.sha256(source.encode())
     for path in sorted(files):
         stem = pathlib.PurePosixPath(path).stem
