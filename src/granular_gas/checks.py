@@ -8,6 +8,7 @@ lie in, and why.  :class:`granular_gas.params.RunParameters` combines them.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 import os
@@ -91,6 +92,14 @@ def memory_limit():
             return _parse_bytes(text), MEMORY_ENV
         except ValueError:
             raise ParameterError(f"{MEMORY_ENV} must be a number of bytes (e.g. 64G, 5e11) or 'none'; got {text!r}") from None
+    return _machine_memory()
+
+
+@functools.lru_cache(maxsize=None)
+def _machine_memory():
+    """This machine's memory (its cgroup's limit if lower): read once per
+    process, as it does not change under a run and reading it is a tenth of
+    a small run's cost."""
     try:
         total = float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):
@@ -171,8 +180,8 @@ def flag(name, value):
 def tau_grid(name, values, tau_end):
     """A strictly increasing tuple of at most MAX_GRID_POINTS tau >= 0 (and <= tau_end if set)."""
     allowed = f"finite tau values >= 0, strictly increasing, at most {MAX_GRID_POINTS:,} of them"
-    if values is None:
-        return ()
+    if values is None or (isinstance(values, (tuple, list, range)) and len(values) == 0):
+        return ()  # the common case, without numpy's conversions
     if isinstance(values, (str, bytes)):
         fail(name, allowed, values)
     if isinstance(values, range):

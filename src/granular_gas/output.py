@@ -101,6 +101,7 @@ def describe(result):
 
 def _global_attributes(r):
     p = r.params
+    resolved = p.as_dict()  # hashes x0 and v0: computed once, used twice below
     attrs = {
         "Conventions": "CF-1.10",
         "title": "Free cooling of a one-dimensional granular gas (event-driven simulation)",
@@ -111,7 +112,7 @@ def _global_attributes(r):
         "units_note": UNIT_NOTE,
         "temperature_convention": "T = <v^2> (twice the kinetic energy per grain); Haff: T = T0 exp(-2 gamma tau)",
         "parameters_hash": p.digest(),
-        "parameters_json": json.dumps(p.as_dict(), sort_keys=True),
+        "parameters_json": json.dumps(resolved, sort_keys=True),
         "status": r.status,
         "status_message": r.status_message,
         "collisions": r.collisions,
@@ -153,7 +154,7 @@ def _global_attributes(r):
             "zero_time_after_collapse": c["zero_time_after"],
             "zero_time_fraction_after_collapse": c["zero_time_fraction_after"],
         })
-    for key, value in p.as_dict().items():
+    for key, value in resolved.items():
         attrs[key] = _attr(value)
     attrs["missing_records"] = "; ".join(r.missing_records) if r.missing_records else "none"
     return attrs

@@ -37,8 +37,14 @@ def code_digest():
     return h.hexdigest()[:16]
 
 
+@functools.lru_cache(maxsize=None)
 def software_versions():
-    """The versions of Python and of every package the result depends on."""
+    """The versions of Python and of every package the result depends on.
+
+    Read once per process: parsing the packages' metadata costs about 3 ms,
+    most of a small run's time, and the installed versions do not change
+    under a running process.
+    """
     parts = [f"python {platform.python_version()}", f"granular-gas {__version__}"]
     for name in ("numpy", "numba", "xarray", "netCDF4", "pandas"):
         try:
