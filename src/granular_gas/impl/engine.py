@@ -327,7 +327,7 @@ def gaps_at(t, rec, xref, cold, pk, out):
         out[s] = h
 
 
-@jit
+@jit_call
 def shift_origin(rec, tcoll, cold, ef, es):
     """Move the clock's origin to now: subtract ``t_now`` from every stored time; O(n).
 
@@ -364,7 +364,7 @@ def shift_origin(rec, tcoll, cold, ef, es):
     return d
 
 
-@jit
+@jit_call
 def _any_nan_time(rec):
     for s in range(rec.shape[0]):
         if rec[s, T] != rec[s, T]:

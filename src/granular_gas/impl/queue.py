@@ -29,13 +29,16 @@ Ties (equal times) pop in increasing slot order, so runs are deterministic.
 
 The hot path (pop, push) is spelled out inside ``engine._events`` (numba
 reference-counts arrays passed to inlined helpers); this module holds the
-rare work: (re)building, re-tuning and starting a new year.  The arrays'
+rare work: (re)building, re-tuning and starting a new year.  Its entry
+points are compiled as real calls (``jit_call``): inlined, every call site
+in ``engine.advance`` compiled a copy of its own (of ``refill`` seven, of the
+width estimate's sort two), which made most of the compile time.  The arrays'
 indices and their allocation are in :mod:`.layout`.
 """
 
 import numpy as np
 
-from .jit import jit
+from .jit import jit, jit_call
 from .layout import (
     QF_INV_WIDTH, QF_WIDTH, Q_BK_SINCE, Q_CUR, Q_EV_SINCE, Q_NENTRIES, Q_NFINITE, Q_NNAN, Q_NSPILL,
     Q_REBUILDS, Q_YEAR_END, ROW, SV_NONE, SV_OK, SV_YEAR, T,
@@ -82,7 +85,7 @@ def _push(s, b, rows, spill, qs):
     qs[Q_NENTRIES] += 1
 
 
-@jit
+@jit_call
 def refill(rec, rows, spill, qs, qf):
     """Empty the queue and refill this year from the slot times; O(slots + buckets)."""
     m = rows.shape[0]
@@ -179,14 +182,14 @@ def estimate_width(t_now, rec):
     return _clamp_width(w, t_now)
 
 
-@jit
+@jit_call
 def rebuild(t_now, rec, rows, spill, qs, qf):
     """(Re)build the queue with a width estimated from the pending events."""
     qs[Q_REBUILDS] += 1
     _rebuild(estimate_width(t_now, rec), t_now, rec, rows, spill, qs, qf)
 
 
-@jit
+@jit_call
 def restart_year(t_now, rec, rows, spill, qs, qf):
     """Start a year at the bucket of ``t_now`` after every stored time has moved.
 
@@ -199,7 +202,7 @@ def restart_year(t_now, rec, rows, spill, qs, qf):
         rebuild(t_now, rec, rows, spill, qs, qf)
 
 
-@jit
+@jit_call
 def new_year(t_now, rec, rows, spill, qs, qf):
     """Start the next year: sweep the slot times for its events."""
     m = rows.shape[0]
@@ -250,7 +253,7 @@ def _retune(t_now, rec, rows, spill, qs, qf):
     _rebuild(width, t_now, rec, rows, spill, qs, qf)
 
 
-@jit
+@jit_call
 def service(t_now, check_period, rec, rows, spill, qs, qf):
     """The rare queue work the event loop leaves: re-tune, or tell that a year is over.
 
