@@ -10,7 +10,7 @@ engine's, so the trace is the engine's sequence.  The copy is generated into
 a temporary module named by the engine's source digest, so numba caches it
 like the engine.
 
-``replay(state, trace)`` then does, per event, what the engine's event loop
+``replay(arrays, trace)`` then does, per event, what the engine's event loop
 does outside its queue, on the engine's own arrays (the 32-byte slot records,
 from the same initial state): read the event's time from its slot record,
 move the two outer gaps on to it, collide (the plain-double update; the
@@ -118,15 +118,6 @@ def initial_arrays(params):
 
     st = KernelState(params, RENORM_BELOW)
     return st.rec, st.pf, st.pk, st.ef
-
-
-@njit(cache=True, nogil=True, fastmath=False, boundscheck=False, error_model="numpy")
-def _gap_time(t, h, g):
-    if g <= 0.0:
-        return np.inf
-    if h <= 0.0:
-        return t
-    return t + h / g
 
 
 @njit(cache=True, nogil=True, fastmath=False, boundscheck=False, error_model="numpy")
@@ -252,7 +243,7 @@ def _replay(rec, pf, pk, ef, trace):
                 tn = np.inf
             else:
                 u = u1 if j == 1 else u2
-                tn = _gap_time(t, rec[_u(u), L.H], gn1 if j == 1 else gn2)
+                tn = E.gap_time(t, rec[_u(u), L.H], gn1 if j == 1 else gn2)
             if tn != rec[_u(u), L.T]:
                 rec[_u(u), L.T] = tn
     return ncoll, nwall, nzero, ncut, ntight, bad, sumv2, loss, r_acc
