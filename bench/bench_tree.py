@@ -1,4 +1,4 @@
-"""Benchmark: the engine against a plain numba tournament-tree engine (bench/tree.py).
+"""Benchmark: the engine against the tuned numba tournament-tree engine (bench/tree.py), with peak memory and n = 10^7.
 
     python bench/bench_tree.py                  # the three cases, 5 alternations, n = 10^7 run
     python bench/bench_tree.py --quick          # n = 10^4 only, 3 alternations, no n = 10^7
