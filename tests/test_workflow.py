@@ -170,11 +170,13 @@ def test_report_contains_every_figure(done):
         assert f in html
 
 
-def test_a_published_quick_run_repeats_the_first_byte_for_byte(done, tmp_path):
-    """A fresh quick run with publishing on, in a git copy of the project, changes
-    only the gallery and the README's block, each to the very bytes of the
-    session's first quick run: no date, timing, path or machine load leaks into
-    what is published, so a full run republishes the committed files unchanged."""
+def test_a_published_quick_run_republishes_byte_for_byte(tmp_path):
+    """A quick run with publishing on, in a git copy of the project, changes only
+    the gallery and the README's block; drawing every figure and the block again
+    from its tables republishes the very same bytes, so the tree stays clean:
+    no date, timing, path or machine load leaks into what is published.  (The
+    runs themselves are reproducible bit for bit: test_output, test_slurm.)
+    Its own copy, not the session's quick run, so that it runs beside it."""
     import shutil
 
     from granular_gas import studies
@@ -198,9 +200,10 @@ def test_a_published_quick_run_repeats_the_first_byte_for_byte(done, tmp_path):
     git("commit", "-qm", "the project")
     snakemake(repo)
     changed = {line[3:] for line in git("status", "--porcelain", "--untracked-files=all").splitlines()}
-    gallery = {f"{stem}.png" for figures in studies.FIGURES.values() for stem, _, _ in figures.values()}
-    assert changed <= {"README.md"} | {f"docs/figures/{name}" for name in gallery}, changed  # nothing else, nothing untracked
-    for name in gallery:
-        assert (repo / "docs" / "figures" / name).read_bytes() == (done / "out" / "figures" / name).read_bytes(), name
-    block = (done / "out" / "readme_block.md").read_text()
-    assert block.strip() and block in (repo / "README.md").read_text()
+    gallery = {f"docs/figures/{stem}.png" for figures in studies.FIGURES.values() for stem, _, _ in figures.values()}
+    assert "README.md" in changed and changed <= {"README.md"} | gallery, changed  # nothing else, nothing untracked
+    git("commit", "-qam", "published")
+    redraw = [f"{study}_figures" for study in studies.FIGURES] + ["readme_block"]
+    proc = snakemake(repo, "--forcerun", *redraw)
+    assert "rule publish:" in proc.stdout + proc.stderr  # published again
+    assert git("status", "--porcelain", "--untracked-files=all") == ""
