@@ -19,6 +19,7 @@ round.  The machine is shared and noisy: quote the median ratio.
 import argparse
 import json
 import os
+import platform
 import resource
 import shutil
 import statistics
@@ -31,8 +32,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BUDGET = {"quick": 60.0, "full": 600.0}  # CPU seconds (issue: the workflow's CPU budgets)
 
 
-def run_once(checkout, preset, outdir):
-    """One from-scratch run of the workflow in ``checkout``: (cpu seconds, wall seconds, engine seconds)."""
+def run_once(checkout, preset, outdir, label):
+    """One from-scratch run of the workflow in ``checkout``: (cpu seconds, wall seconds, engine seconds).
+
+    Snakemake's "N of M steps" lines are echoed as they come (a run takes
+    minutes, and silence looks like a hang); the rest of its log is dropped."""
     shutil.rmtree(outdir, ignore_errors=True)
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", "--config", f"outdir={outdir}", "publish=False"]
     if preset == "quick":
@@ -40,7 +44,16 @@ def run_once(checkout, preset, outdir):
     env = dict(os.environ, PYTHONPATH=os.path.join(checkout, "src"))
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    subprocess.run(cmd, cwd=checkout, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    print(f"{label}: snakemake ({preset} preset) in {checkout} ...", flush=True)
+    with subprocess.Popen(cmd, cwd=checkout, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) as proc:
+        tail = []
+        for line in proc.stderr:
+            tail = (tail + [line])[-20:]
+            if " steps (" in line:
+                print(f"  {label}: {line.strip()}", flush=True)
+    if proc.returncode:
+        sys.stderr.write("".join(tail))
+        raise subprocess.CalledProcessError(proc.returncode, cmd)
     wall = time.perf_counter() - t
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -57,6 +70,9 @@ def main():
     ap.add_argument("--rounds", type=int, default=2, help="timed runs of each checkout (default: 2)")
     args = ap.parse_args()
 
+    # a cost is only meaningful with its machine and load: say both first
+    print(f"{platform.node()}: {os.cpu_count()} CPUs, {platform.processor() or platform.machine()}, "
+          f"load average {', '.join(f'{x:.2f}' for x in os.getloadavg())}", flush=True)
     scratch = tempfile.mkdtemp(prefix="gg-bench-workflow-")
     checkouts = {"this": ROOT}
     try:
@@ -65,14 +81,15 @@ def main():
             subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", base, args.baseline], check=True, capture_output=True)
             checkouts["baseline"] = base
         for name, checkout in checkouts.items():  # fill numba's cache (not timed)
-            run_once(checkout, "quick", os.path.join(scratch, f"warm-{name}"))
+            run_once(checkout, "quick", os.path.join(scratch, f"warm-{name}"), f"warm-up {name} (not timed)")
         rows = {name: [] for name in checkouts}
         for r in range(args.rounds):
             for name, checkout in checkouts.items():
-                cpu, wall, engine = run_once(checkout, args.preset, os.path.join(scratch, f"{name}-{r}"))
+                cpu, wall, engine = run_once(checkout, args.preset, os.path.join(scratch, f"{name}-{r}"), f"round {r} {name}")
                 rows[name].append((cpu, wall, engine))
                 print(f"round {r} {name:8s}: {cpu:8.1f} CPU-s  {wall:7.1f} s wall  {engine:7.1f} s in the engine  "
                       f"{cpu - engine:7.1f} CPU-s besides", flush=True)
+        print(f"load average now {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
         print(f"\n{args.preset} preset, median of {args.rounds} (budget {BUDGET[args.preset]:.0f} CPU-s):")
         for name, values in rows.items():
             cpu, wall, engine = (statistics.median(v[i] for v in values) for i in range(3))
