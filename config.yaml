@@ -34,13 +34,10 @@ ensembles:
     regularization: tc
     # t_c in physical time (units L/n / v_max = 10 here); collisions of a grain
     # closer than this to its previous one are elastic (Luding & McNamara 1998).
-    # From the paired regularisation study (tables/regularization_paired.csv,
-    # same initial states): ln T at equal physical time does not depend on t_c
-    # (|delta| <= 0.005 from 1e-10 to 1e-2); ln T at equal tau and the cluster
-    # fraction do, increasingly with t_c (+0.05 at 1e-6, +0.24 at 1e-4 in the
-    # fraction) and marginally even between 1e-10 and 1e-8 (-0.02 +- 0.01).
-    # 1e-8 is the smallest t_c that costs no extra run time; the clusters of
-    # figure 6 belong to the TC model at this t_c.
+    # The paired regularisation study (tables/regularization_paired.csv, same
+    # initial states; its numbers are in the README's results block) compares
+    # t_c from 1e-10 to 1e-2: ln T at equal tau and the cluster fraction grow
+    # with t_c, so the clusters of figure 6 belong to the TC model at this t_c.
     t_c: 1.0e-8
     record:
       temperature: {points: 201}
@@ -128,7 +125,7 @@ ensembles:
     grains_per_point: 1
     min_seeds: 3
     collision_times: 10000         # t_end = 10^4 / omega0: two decades past 10 Haff times at alpha = 0.9
-    tau_end: 100000                # a safety cap only (the runs reach tau ~ 3000-9000)
+    tau_end: 100000                # a safety cap only, far above the tau the runs reach by t_end
     # Ben-Naim et al.'s own regularisation and the cheapest here: collisions
     # slower than delta are elastic.  At t omega0 = 10^4 the rms velocity is
     # still ~2 delta; the paired variant delta = 3e-3 (workflow/presets/checks.yaml)
@@ -268,9 +265,8 @@ beyond:
   chaos: chaos
   late:
     ensemble: late
-    # paired variants (same seed stream): the delta = 3e-3 check costs about
-    # 200 CPU-s, a third of the default study, so it lives in
-    # workflow/presets/checks.yaml
+    # paired variants (same seed stream): the delta = 3e-3 check costs about as much
+    # as the scene's own runs, so it lives in workflow/presets/checks.yaml
     variants: []
     decades: 2.0                   # fit T ~ t^-beta over the last two decades of t before t_end
     min_haff_times: 10.0           # ... which must start after 10 Haff times (else flagged)

@@ -505,8 +505,10 @@ def test_an_interrupted_workflow_resumes_as_the_readme_says(built):
         assert re.search(r"^simulate\s+1\s*$", proc.stdout, re.M) and "rerun-incomplete" not in proc.stdout + proc.stderr
     finally:
         (wd / "quick.yaml").write_text(original)
-    readme = (ROOT / "README.md").read_text()
-    assert "--unlock" in readme and "--rerun-incomplete" in readme and "What happens when" in readme
+    # the page that says what to do, and the README's link to it
+    page = (ROOT / "docs" / "what-happens-when.md").read_text()
+    assert "--unlock" in page and "--rerun-incomplete" in page and page.startswith("# What happens when")
+    assert "(docs/what-happens-when.md)" in (ROOT / "README.md").read_text()
 
 
 def test_a_corrupt_string_heap_is_refused_before_hdf5_reads_it(run_file, tmp_path):

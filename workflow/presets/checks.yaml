@@ -1,5 +1,4 @@
-# The default study plus the convergence checks too costly to run by default
-# (the default stays within about ten CPU-minutes on 2 cores):
+# The default study plus the convergence checks too costly to run by default:
 #   snakemake --cores 2 --configfile workflow/presets/checks.yaml
 # Same outdir as the default: only the checks' own runs are added (and the
 # studies that read them rerun); a later default run drops their rows again.
@@ -13,7 +12,7 @@ beyond:
   late:
     # the late-time exponent at a smaller velocity cutoff, paired by seed
     # with the scene's runs (same seed stream): 3 runs of n = 10^5 to
-    # t omega0 = 10^4, about 200 CPU-s, adding the row "cutoff 0.003" to
+    # t omega0 = 10^4, adding the row "cutoff 0.003" to
     # tables/late_exponent.csv (paired_diff: beta(0.003) - beta(0.01))
     variants:
       - {regularization: cutoff, value: 3.0e-3, alpha: [0.9]}

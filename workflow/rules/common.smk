@@ -104,8 +104,8 @@ def ensemble_runs(name):
 
 
 def run_mem_mb(wildcards, attempt):
-    """Memory of one run: the interpreter plus about 200 bytes per grain
-    (bench/bench_engine.py measures ~105 MB at n = 10^6), doubled on a retry."""
+    """Memory of one run: the interpreter plus 200 bytes per grain, a margin over
+    the engine's peak that bench/bench_engine.py measures, doubled on a retry."""
     return int(400 + 2e-4 * run_params(wildcards)["n"]) * attempt
 
 
