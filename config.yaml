@@ -51,7 +51,7 @@ ensembles:
     n: [1000, 10000, 100000, 1000000]
     grains_per_point: 1
     min_seeds: 8
-    haff_times: 1.5                # the fit window is the first e-fold (about 1.1 Haff times)
+    haff_times: 1.5                # the fit window is the first e-fold (1/k Haff times)
     record:
       temperature: {points: 121}
   ladder_gauss:
