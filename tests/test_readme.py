@@ -18,3 +18,32 @@ def test_readme_shows_the_figures_command_first():
     assert "snakemake --cores all" in first_screen
     for name in ("fig2_temperature", "fig7_velocity_distributions"):
         assert (ROOT / "docs" / "figures" / f"{name}.png").exists()
+
+
+def _outside_results_block(text):
+    from granular_gas import report
+
+    i, j = text.find(report.BEGIN[: report.BEGIN.index("(")]), text.find(report.END)
+    assert 0 <= i < j
+    return text[:i] + text[j + len(report.END):]
+
+
+def test_readme_is_a_front_page():
+    # the manual lives in docs/; what the README adds around the generated block stays short
+    lines = _outside_results_block((ROOT / "README.md").read_text()).splitlines()
+    assert len(lines) <= 110, len(lines)
+    long = [line[:60] for line in lines if len(line) > 200 and not line.startswith("|")]
+    assert not long, long
+
+
+def test_every_relative_link_of_the_readme_and_docs_exists():
+    import re
+
+    pages = [ROOT / "README.md", ROOT / "CHANGELOG.md", *sorted((ROOT / "docs").glob("*.md"))]
+    broken = []
+    for page in pages:
+        for target in re.findall(r"\]\(([^)\s]+)\)", page.read_text()):
+            path = target.split("#", 1)[0]
+            if path and not re.match(r"[a-z]+:", path) and not (page.parent / path).exists():
+                broken.append(f"{page.relative_to(ROOT)}: {target}")
+    assert not broken, broken
