@@ -1,4 +1,4 @@
-"""The clock-stall criterion for slow inelastic collapses (analysis/collapse.py).
+"""The clock-stall criterion for slow inelastic collapses (granular_gas/collapse.py).
 
 Synthetic series have a known answer: a homogeneous Haff gas has
 t(tau) = (exp(g tau) - 1)/(g omega0) exactly, so its clock ratio is 1; a
@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 import granular_gas as gg
-from granular_gas.analysis.collapse import (
-    clock_ratio, detect_in_run, detect_slow_collapse, initial_collision_frequency,
-)
+from granular_gas import driver
+from granular_gas.simulation import dataset
+from granular_gas.analysis.collapse import detect_in_run
+from granular_gas.collapse import clock_ratio, detect_slow_collapse, initial_collision_frequency
 
 
 def haff_series(two_gamma=0.1, omega0=2 / 3, tau_end=80.0, points=321, ln_T0=math.log(1 / 3)):
@@ -117,6 +118,11 @@ def test_run_that_ends_early():
 # -- real runs ----------------------------------------------------------------
 
 
+def clock_step(n):
+    """The spacing in tau of a short run's own clock samples."""
+    return 2.0 * driver.ClockSeries(n).step / n
+
+
 def stall_tau(tau, t, ahead=5.0, rise=0.02):
     """An independent reading of where the clock stops: the first record after
     which t grows by less than ``rise`` (relative) over the next ``ahead`` tau
@@ -143,8 +149,11 @@ def test_haff_slow_collapse_flagged(seed):
     assert res["detected"]
     assert abs(res["onset_tau"] - stop) <= 5.0
     assert res["max_ratio"] > 1e3
-    # and the run itself says so in its attributes
-    assert ds.attrs["slow_collapse_detected"] == 1 and ds.attrs["slow_collapse_tau"] == res["onset_tau"]
+    # and the run itself says so in its attributes, judged on its own clock
+    # samples: the same onset within the two grids' spacings
+    spacing = tau_end / 320 + clock_step(10000)
+    assert ds.attrs["slow_collapse_detected"] == 1
+    assert abs(ds.attrs["slow_collapse_tau"] - res["onset_tau"]) <= spacing
 
 
 def test_velocity_case_with_tc_flagged():
@@ -184,3 +193,90 @@ def test_haff_fit_window_not_flagged(init, alpha):
     inside = table[table["tau_end"] <= window_end]
     assert len(inside) > 5
     assert inside["ratio"].between(0.8, 1.2).all()
+
+
+# -- every run judged, records or not ------------------------------------------
+
+FIGURE6 = dict(n=1000, length=1e4, alpha=0.9, tau_end=200, seed=1)  # no regularisation
+
+
+def test_figure6_case_without_records_is_judged_by_its_clock():
+    # no record grid: the judgement runs on the run's own clock samples
+    # (measured: onset tau = 42.0, t = 2.0e3; the clock stops by tau ~ 45)
+    run = driver.Run(gg.RunParameters(**FIGURE6))
+    ds = dataset(run.execute())
+    assert "tau" not in ds.coords
+    assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
+    assert ds.attrs["slow_collapse_detected"] == 1
+    assert 30 < ds.attrs["slow_collapse_tau"] < 60
+    # against an independent reading of the stall on the same clock samples
+    clock = run.clock.series()
+    stop = stall_tau(clock["tau"], np.exp(clock["ln_t"]))
+    assert stop is not None and abs(ds.attrs["slow_collapse_tau"] - stop) <= 5.0
+    assert ds.attrs["slow_collapse_t"] == pytest.approx(math.exp(np.interp(ds.attrs["slow_collapse_tau"], clock["tau"], clock["ln_t"])), rel=1e-12)
+
+
+def test_judgement_with_and_without_records_agrees():
+    bare = gg.simulate(**FIGURE6)
+    grid = np.arange(0.0, 200.01, 0.5)
+    recorded = gg.simulate(**FIGURE6, record_tau=grid)
+    # the run's verdict does not depend on what it records
+    for key in ("slow_collapse_detected", "slow_collapse_tau", "slow_collapse_t", "slow_collapse_criterion"):
+        assert bare.attrs[key] == recorded.attrs[key], key
+    # and the records, judged by the same criterion, give the same onset
+    # within the two grids' spacings
+    res = detect_in_run(recorded)
+    assert res["detected"]
+    assert abs(res["onset_tau"] - bare.attrs["slow_collapse_tau"]) <= 0.5 + clock_step(1000)
+
+
+def test_clock_samples_leave_every_record_unchanged(monkeypatch):
+    # the clock samples stop the kernel more often; the run must not notice:
+    # every recorded array equal bit for bit to a run sampled (almost) never
+    kw = dict(n=3000, length=3000.0, alpha=0.8, tau_end=40, seed=3, regularization="tc", t_c=1e-6,
+              record_tau=np.linspace(0, 40, 81), histogram_tau=[5, 20, 40], moments_tau=[1, 10, 30], snapshot_tau=[7.3])
+    sampled = gg.simulate(**kw)
+    monkeypatch.setattr(driver, "CLOCK_DTAU", 1e9)
+    sparse = gg.simulate(**kw)
+    assert set(sampled.variables) == set(sparse.variables) and len(sampled.variables) > 10
+    for name in sampled.variables:
+        assert sampled[name].values.tobytes() == sparse[name].values.tobytes(), name
+    for key in ("collisions", "events", "final_ln_T", "final_ln_t", "zero_time_collisions", "renormalisations"):
+        assert sampled.attrs[key] == sparse.attrs[key], key
+
+
+def test_the_clock_series_is_bounded_and_even():
+    # a long small-n run: at most CLOCK_SAMPLES samples (+ the end), evenly
+    # spaced after the doublings, the last one the run's end
+    run = driver.Run(gg.RunParameters(n=100, length=100.0, alpha=0.99, tau_end=20000, seed=0))
+    result = run.execute()
+    c = result.clock
+    assert c["tau"].size <= driver.CLOCK_SAMPLES + 1
+    step = c["step_tau"]
+    assert step > 2.0 * driver.CLOCK_MIN_COLLISIONS / 100  # it has doubled
+    k = c["tau"][:-1] / step
+    assert np.allclose(k, np.arange(k.size), rtol=0, atol=1e-9)
+    assert c["tau"][-1] == result.final_tau and c["ln_t"][-1] == result.final_ln_t
+    assert np.all(np.diff(c["zero_time"]) >= 0)
+
+
+@pytest.mark.parametrize("kw", [
+    dict(n=1000, length=1000.0, alpha=0.9, tau_end=0.5, seed=0),  # shorter than one window
+    dict(n=1, length=1.0, alpha=0.9, tau_end=10, seed=0),  # tau cannot advance
+])
+def test_a_run_too_short_to_judge_says_so(kw):
+    ds = gg.simulate(**kw)
+    assert ds.attrs["slow_collapse_detected"] == 0
+    assert ds.attrs["slow_collapse_criterion"].startswith("not judged: ")
+    assert "slow_collapse_tau" not in ds.attrs and "slow_collapse_t" not in ds.attrs
+
+
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+def test_an_elastic_gas_is_judged_not_collapsing(boundary):
+    # alpha = 1: T is constant and the clock runs at omega0 (ratio 1 within noise)
+    ds = gg.simulate(n=3000, length=3000.0, alpha=1.0, tau_end=50, seed=0, boundary=boundary)
+    assert ds.attrs["slow_collapse_detected"] == 0
+    assert ds.attrs["slow_collapse_criterion"].startswith("clock ratio dt_hom/dt over 1 tau > 30")
+    assert "slow_collapse_tau" not in ds.attrs
+    # the clock itself: t(tau_end) = tau_end / omega0 within the clock's noise
+    assert ds.attrs["final_t"] * initial_collision_frequency(3000, 3000.0) / 50 == pytest.approx(1.0, abs=0.05)

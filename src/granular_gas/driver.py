@@ -46,6 +46,53 @@ PROGRESS_SECONDS = 2.0
 INTERRUPT = threading.Event()
 
 
+# The slow-collapse judgement (granular_gas.collapse) needs the clock
+# (tau, ln T, ln t) whatever a run records, so the run samples it itself:
+# every CLOCK_DTAU tau (at least CLOCK_MIN_COLLISIONS collisions apart, which
+# bounds the kernel calls of small-n runs), keeping every other sample and
+# doubling the spacing each time CLOCK_SAMPLES are full: bounded memory, an
+# even grid however long the run.
+CLOCK_DTAU = 0.25
+CLOCK_MIN_COLLISIONS = 64
+CLOCK_SAMPLES = 4096
+
+
+class ClockSeries:
+    """The run's own samples of (tau, ln T, ln t, zero-time collisions) at
+    N = 0, step, 2 step, ... collisions, and at its end."""
+
+    def __init__(self, n):
+        self.n = n
+        self.step = max(collisions_at(CLOCK_DTAU, n), CLOCK_MIN_COLLISIONS)
+        self.data = np.empty((CLOCK_SAMPLES + 1, 4))  # one slot more for the end
+        self.count = 0
+        self.last = -1  # N of the last sample
+        self.next = 0  # N of the next one
+
+    def sample(self, n_now, state):
+        if self.count == CLOCK_SAMPLES:
+            kept = self.data[0:CLOCK_SAMPLES:2].copy()
+            self.count = kept.shape[0]
+            self.data[: self.count] = kept
+            self.step *= 2
+        self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[L.E_NZERO]))
+        self.count += 1
+        self.last = n_now
+        self.next = max(self.count * self.step, n_now + 1)
+
+    def finish(self, n_now, state):
+        """The end of the run, if it is not a sample already (it may lie off the grid)."""
+        if n_now != self.last:
+            self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[L.E_NZERO]))
+            self.count += 1
+            self.last = n_now
+
+    def series(self):
+        d = self.data[: self.count]
+        return {"tau": d[:, 0].copy(), "ln_T": d[:, 1].copy(), "ln_t": d[:, 2].copy(),
+                "zero_time": d[:, 3].astype(np.int64), "step_tau": 2.0 * self.step / self.n}
+
+
 RECORDS = ("tau", "ln_T", "t", "ln_t", "wall_hits", "zero_time", "tc_elastic", "cutoff_elastic", "R")
 COUNTERS = ("wall_hits", "zero_time", "tc_elastic", "cutoff_elastic")  # recorded as int64
 
@@ -94,6 +141,7 @@ class Run:
         self.moments = []
         self.histogram_edges = O.histogram_edges(params.histogram_range, params.histogram_bins)
         self.collapse = None
+        self.clock = ClockSeries(self.n)
         self.status = None
         self.observed = set()  # collision counts at which the run observed
         self.events = 0
@@ -198,13 +246,15 @@ class Run:
                 if points[next_point] == n_now:
                     self._observe(n_now, plan[points[next_point]])
                 next_point += 1
+            if n_now >= self.clock.next:
+                self.clock.sample(n_now, st)
             if n_now >= n_end:
                 self.status = "tau_end"
                 break
             if self.events >= max_events:
                 self.status = "event_budget"
                 break
-            target = min(points[next_point] if next_point < len(points) else n_end, n_end)
+            target = min(points[next_point] if next_point < len(points) else n_end, n_end, self.clock.next)
             budget = int(min(chunk, max_events - self.events))
             before = int(st.es[L.E_NCOLL] + st.es[L.E_NWALL])
             c0 = time.perf_counter()
@@ -245,6 +295,7 @@ class Run:
         self.run_seconds = time.perf_counter() - start
         self.cpu_seconds = time.thread_time() - cpu_start
         st.close_epoch(finite=self.status != "non_finite")
+        self.clock.finish(st.ncoll, st)
         if st.ring:
             st.momentum_drift()
         result = self._result()
@@ -291,6 +342,7 @@ class Run:
             x_final=x_final,
             v_final=v_final,
             collapse=collapse,
+            clock=self.clock.series(),
             missing_records=tuple(missing_records(p, ncoll, self.observed)),
             collisions=ncoll,
             wall_hits=nwall,

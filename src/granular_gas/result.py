@@ -73,6 +73,9 @@ class RunResult:
     x_final: Optional[np.ndarray]  # with final_state: a valid x0, v0 for a restart
     v_final: Optional[np.ndarray]
     collapse: Optional[Mapping[str, Any]]
+    # the run's own clock samples for the slow-collapse judgement, whatever it
+    # records (see driver.ClockSeries): tau, ln_T, ln_t, zero_time, step_tau
+    clock: Mapping[str, Any]
     missing_records: tuple  # what was asked for but not reached: ("snapshots at tau 40", ...)
     # counters over the whole run
     collisions: int

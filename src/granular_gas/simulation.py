@@ -3,14 +3,15 @@
 The layers meet here: :class:`~granular_gas.params.RunParameters` validates,
 :class:`~granular_gas.driver.Run` runs and returns a
 :class:`~granular_gas.result.RunResult`, :func:`~granular_gas.output.describe`
-formats it.  The recorded series is also judged here for a slow collapse
-(:mod:`granular_gas.analysis.collapse`, which the driver does not import: it
-needs pandas).
+formats it.  Every run is also judged here for a slow collapse, on the
+clock series the driver samples whatever the run records
+(:mod:`granular_gas.collapse`, which the driver does not import: it needs
+pandas).
 """
 
 from __future__ import annotations
 
-from .analysis.collapse import detect_in_run
+from .collapse import judge
 from .driver import Run
 from .output import describe
 from .params import ParameterError, RunParameters
@@ -53,6 +54,12 @@ def simulate(progress=False, **parameters):
     final_state
         Also store the final positions and velocities (for restarts).
 
+    Every run is judged by its clock for a slow collapse, records or not
+    (:mod:`granular_gas.collapse`): the attributes ``slow_collapse_detected``
+    (0/1) and ``slow_collapse_criterion`` (which says if the run was too short
+    to judge) are always present, ``slow_collapse_tau``/``slow_collapse_t``
+    (the clock onset) where one is detected.
+
     Raises :class:`~granular_gas.params.ParameterError` before any work if a
     parameter is out of range.
     """
@@ -74,12 +81,7 @@ def dataset(result):
     """The Dataset of a :class:`~granular_gas.result.RunResult`, with the slow-collapse judgement."""
     ds = describe(result)
     # a collapse in progress that the engine passes as healthy: the physical
-    # clock stalls while tau runs (analysis.collapse); judged on the record
-    if "tau" in ds.coords and ds.sizes["tau"] >= 2:
-        slow = detect_in_run(ds)
-        ds.attrs["slow_collapse_detected"] = int(slow["detected"])
-        ds.attrs["slow_collapse_criterion"] = slow["criterion"]
-        if slow["detected"]:
-            ds.attrs["slow_collapse_tau"] = slow["onset_tau"]
-            ds.attrs["slow_collapse_t"] = slow["onset_t"]
+    # clock stalls while tau runs; judged on the run's own clock samples, so
+    # every run is judged, whatever it records
+    ds.attrs.update(judge(result.clock, result.params))
     return ds

@@ -23,7 +23,7 @@ import numpy as np
 # their own sources (granular_gas.studies.digest)
 ENGINE_FILES = (
     "impl/*.py", "__init__.py", "provenance.py", "checks.py", "params.py", "state.py", "observations.py",
-    "driver.py", "result.py", "output.py", "runfile.py", "atomic.py", "simulation.py", "analysis/__init__.py", "analysis/collapse.py",
+    "driver.py", "result.py", "output.py", "runfile.py", "atomic.py", "simulation.py", "collapse.py",
 )
 
 
