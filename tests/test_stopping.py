@@ -73,7 +73,7 @@ def test_paper_figure6_case_stalling_without_an_engine_collapse_is_judged_by_its
     # the engine's own criterion (merged velocities, a closing speed shrunk
     # by 2**-52, a long zero-time run) is not met by tau = 3000 (nor by
     # 2e4, measured), while the cluster takes nearly every collision and the
-    # clock stalls from tau ~ 50 (t ~ 4000): the run's clock judgement says so
+    # clock stalls from tau ~ 42 (t ~ 3750): the run's clock judgement says so
     ds = gg.simulate(n=1000, length=1e4, alpha=0.9, tau_end=3000, seed=1, record_tau=np.arange(10.0, 3001.0, 10.0))
     assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
     assert ds.attrs["slow_collapse_detected"] == 1
