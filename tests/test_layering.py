@@ -78,3 +78,35 @@ def test_the_run_layer_does_not_import_the_package_root():
     for m in ("granular_gas.driver", "granular_gas.output", "granular_gas.params", "granular_gas.state",
               "granular_gas.result", "granular_gas.runfile", "granular_gas.simulation"):
         assert "granular_gas" not in edges[m], m
+
+
+# The layers, top to bottom: a module may import its own layer and those below.
+LAYERS = [
+    ("workflow front ends", ("granular_gas.cli", "granular_gas.config")),
+    ("studies and the report", ("granular_gas.studies", "granular_gas.report")),
+    ("analysis, plots, ensembles of runs", ("granular_gas.analysis", "granular_gas.plots", "granular_gas.workflow")),
+    ("run layer", ("granular_gas",)),
+    ("engine and constants", ("granular_gas.impl", "granular_gas.theory")),
+]
+
+
+def layer(module):
+    """Index into LAYERS of a module: the longest prefix that names it wins."""
+    best = None
+    for i, (_, prefixes) in enumerate(LAYERS):
+        for p in prefixes:
+            if (module == p or module.startswith(p + ".")) and (best is None or len(p) > best[1]):
+                best = (i, len(p))
+    return best[0]
+
+
+def test_the_layer_of_a_module_is_its_longest_prefix():
+    assert layer("granular_gas.impl.engine") == 4 and layer("granular_gas.driver") == 3
+    assert layer("granular_gas.analysis.collapse") == 2 and layer("granular_gas.studies.entry") == 1
+
+
+def test_imports_point_down_the_layers():
+    edges = import_graph()
+    up = sorted(f"{m} ({LAYERS[layer(m)][0]}) -> {d} ({LAYERS[layer(d)][0]})"
+                for m, targets in edges.items() for d in targets if layer(d) < layer(m))
+    assert not up, "\n".join(up)
