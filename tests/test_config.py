@@ -6,6 +6,7 @@ of that wiring is in test_workflow.py).
 """
 
 import copy
+import pathlib
 
 import pytest
 import yaml
@@ -145,3 +146,35 @@ def test_the_patterns_are_the_schema_s():
 
     assert re.fullmatch(gc.name_pattern(), "haff-tc-1e-06") and not re.fullmatch(gc.name_pattern(), ".hidden")
     assert re.fullmatch(gc.outdir_pattern(), "results/quick") and not re.fullmatch(gc.outdir_pattern(), "a/../b")
+
+
+def test_what_the_rules_pass_on(quick, tmp_path):
+    out = gc.expand({**quick, "outdir": str(tmp_path / "out")})
+    # figure 6's run is one of its ensemble's runs
+    c = out["figures"]["clusters"]
+    ens = out["ensembles"][c["ensemble"]]
+    assert gc.figure_seed(out) in {gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], s)["seed"] for s in gw.seeds_for(ens, ens["n"][0])}
+    # the sticky gas: one point per n of the late ensemble, as many seeds, its own stream
+    late = out["ensembles"][out["beyond"]["late"]["ensemble"]]
+    sticky = gc.late_sticky_options(out)
+    assert [p["n"] for p in sticky["points"]] == late["n"]
+    assert all(len(p["seeds"]) == len(gw.seeds_for(late, p["n"])) for p in sticky["points"])
+    assert sticky["record_points"] == out["beyond"]["late"]["sticky_points"]  # the schema's default unless set
+    # each scene's own regularisation is the paired comparison's reference
+    for scene, (model, value) in gc.regularization_references(out).items():
+        assert out["ensembles"][scene]["regularization"] == model and out["ensembles"][scene][gc.REGULARIZATION_KEY[model]] == value
+    # a run whose log exists but whose file is gone is named; one never built is not
+    built, never = [gw.run_path(out["outdir"], "haff", 300, a, 0) for a in (0.8, 0.9)]
+    log = pathlib.Path(gw.run_log_path(out["outdir"], "haff", 300, 0.8, 0))
+    log.parent.mkdir(parents=True)
+    log.write_text("done")
+    missing = gc.deleted_runs(out)
+    assert built in missing and never not in missing
+
+
+def test_scheduler_requests_grow_with_the_run():
+    from granular_gas.checks import estimated_memory
+
+    small, big = dict(n=1000, tau_end=10.0), dict(n=10**6, tau_end=10.0, snapshot_tau=[1.0, 2.0])
+    assert gc.run_memory_mb(big) >= estimated_memory(10**6, 2) / 1e6 > gc.run_memory_mb(small)
+    assert gc.run_minutes(small) == 5 and gc.run_minutes(dict(n=10**7, tau_end=1e4)) > 5

@@ -30,6 +30,18 @@ ALLOWED = {
     "95%": "the confidence level of the k-growth interval, a setting",
 }
 
+
+def _recorded_costs():
+    """The README's first-screen costs, each checked against its record by tests/test_readme.py."""
+    import json
+
+    path = ROOT / "docs" / "benchmarks" / "costs.json"
+    costs = json.loads(path.read_text()) if path.exists() else {}
+    return {f"{round(c['wall_s'] / 60)} minutes": f"{key}: recorded in docs/benchmarks/costs.json" for key, c in costs.items()}
+
+
+ALLOWED.update(_recorded_costs())
+
 DECIMAL = re.compile(r"(?<![\w.·^⁻])[-+−]?(\d+\.\d+)(?:e[-+]?\d+)?(?![\w.])")
 PERCENT = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)\s?%")
 COST = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)(?:[–-]\d+(?:\.\d+)?)?\s?(CPU-s|CPU seconds|s wall|s\b|seconds|min\b|minutes|hours?"

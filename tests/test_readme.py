@@ -47,3 +47,20 @@ def test_every_relative_link_of_the_readme_and_docs_exists():
             if path and not re.match(r"[a-z]+:", path) and not (page.parent / path).exists():
                 broken.append(f"{page.relative_to(ROOT)}: {target}")
     assert not broken, broken
+
+
+def test_the_first_screen_quotes_the_recorded_costs():
+    # the two commands' costs come from docs/benchmarks/costs.json (bench/record_cost.py:
+    # with the machine, its load and the commit), rounded to minutes
+    import json
+    import re
+
+    costs = json.loads((ROOT / "docs" / "benchmarks" / "costs.json").read_text())
+    lines = (ROOT / "README.md").read_text().splitlines()[:30]
+    for key, command in (("default_run", "snakemake --cores all"), ("tests", "python -m pytest")):
+        i = next(i for i, line in enumerate(lines) if line.startswith("python3 -m venv") and command in line)
+        comment = lines[i - 1]
+        minutes = re.search(r"about (\d+) minutes", comment)
+        assert minutes and "docs/benchmarks/costs.json" in comment, comment
+        assert int(minutes.group(1)) == round(costs[key]["wall_s"] / 60), (comment, costs[key])
+        assert costs[key]["returncode"] == 0 and costs[key]["cpus"] >= 1 and "load_before" in costs[key]

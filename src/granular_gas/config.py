@@ -290,3 +290,65 @@ def expand(config):
     for name, ens in config["ensembles"].items():
         _check_ensemble(name, ens)
     return config
+
+
+# -- what the rules pass on, from the expanded config -------------------------------
+def figure_seed(config):
+    """The random seed of figure 6's run (the config names it by its index among the ensemble's seeds)."""
+    c = config["figures"]["clusters"]
+    ens = config["ensembles"][c["ensemble"]]
+    return gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], c["seed"])["seed"]
+
+
+def late_sticky_options(config):
+    """The sticky gas at the late ensemble's n, L, seed count and end time (its own seed stream)."""
+    spec = config["beyond"]["late"]
+    ens = config["ensembles"][spec["ensemble"]]
+    points = []
+    for n in ens["n"]:
+        seeds = [gw.stream_seed(f"{ens['seed_stream']}-sticky", n, 0.0, s) for s in gw.seeds_for(ens, n)]
+        points.append(dict(n=int(n), length=float(ens["length_per_grain"]) * n, seeds=seeds, omega0=gw.omega0(ens, n),
+                           collision_times=float(ens["collision_times"])))
+    return dict(points=points, record_points=int(spec["sticky_points"]))
+
+
+def regularization_references(config):
+    """{scene: [model, value]}: each scene's own regularisation, the reference of the paired comparison."""
+    out = {}
+    for scene in config.get("regularization_study", {}).get("scenes", {}):
+        ens = config["ensembles"][scene]
+        model = ens["regularization"]
+        if model in REGULARIZATION_KEY:
+            out[scene] = [model, float(ens[REGULARIZATION_KEY[model]])]
+    return out
+
+
+def deleted_runs(config):
+    """Run files built before (their job's log is there) but missing now.
+
+    Snakemake does not rebuild a deleted intermediate file while what was
+    computed from it is up to date ("Nothing to be done"): the workflow names
+    them and the command that rebuilds them.
+    """
+    import os
+
+    out = config["outdir"]
+    return [
+        gw.run_path(out, name, n, a, s)
+        for name, ens in config["ensembles"].items()
+        for n, a, s in gw.runs(ens)
+        if not os.path.exists(gw.run_path(out, name, n, a, s)) and os.path.exists(gw.run_log_path(out, name, n, a, s))
+    ]
+
+
+def run_memory_mb(params):
+    """Memory to ask a scheduler for one run: the engine's own estimate with half again as margin."""
+    from .checks import estimated_memory
+
+    return int(1.5 * estimated_memory(int(params["n"]), len(params.get("snapshot_tau") or ())) / 1e6)
+
+
+def run_minutes(params, events_per_second=1e7):
+    """Minutes to ask a scheduler for one run: at least 5, and 4 times the collisions at 10^7/s."""
+    tau = params["tau_end"] if params["tau_end"] is not None else 1e4  # runs to a physical time: a guess
+    return int(5 + 4 * params["n"] * tau / 2 / events_per_second / 60)

@@ -42,19 +42,7 @@ BEYOND = config.get("beyond", {})
 
 
 def _warn_deleted_runs():
-    """Run files built before (their log is there) but deleted since.
-
-    Snakemake does not rebuild a deleted intermediate file while what was
-    computed from it is up to date ("Nothing to be done"); name them and the
-    command that rebuilds them.
-    """
-    missing = [
-        gw.run_path(OUT, name, n, a, s)
-        for name, ens in config["ensembles"].items()
-        for n, a, s in gw.runs(ens)
-        if not os.path.exists(gw.run_path(OUT, name, n, a, s))
-        and os.path.exists(gw.run_log_path(OUT, name, n, a, s))
-    ]
+    missing = gc.deleted_runs(config)
     if missing:
         shown = " ".join(f"'{m}'" for m in missing[:20]) + (" ..." if len(missing) > 20 else "")
         print(
@@ -77,13 +65,6 @@ wildcard_constraints:
     study="|".join(gs.STUDIES),
 
 
-def figure_seed():
-    """The random seed of figure 6's run (the config names it by its index among the ensemble's seeds)."""
-    c = config["figures"]["clusters"]
-    ens = ensemble(c["ensemble"])
-    return gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], c["seed"])["seed"]
-
-
 def run_params(wildcards):
     return gw.run_parameters(ensemble(wildcards.ensemble), int(wildcards.n), float(wildcards.alpha), int(wildcards.seed))
 
@@ -104,16 +85,11 @@ def ensemble_runs(name):
 
 
 def run_mem_mb(wildcards, attempt):
-    """Memory of one run: the interpreter plus 200 bytes per grain, a margin over
-    the engine's peak that bench/bench_engine.py measures, doubled on a retry."""
-    return int(400 + 2e-4 * run_params(wildcards)["n"]) * attempt
+    return gc.run_memory_mb(run_params(wildcards)) * attempt  # doubled on a retry
 
 
 def run_runtime(wildcards, attempt):
-    """Minutes for one run: at least 5, and 4 times the collisions at 10^7/s."""
-    p = run_params(wildcards)
-    tau = p["tau_end"] if p["tau_end"] is not None else 1e4  # runs to a physical time: a guess
-    return int(5 + 4 * p["n"] * tau / 2 / 1e7 / 60) * attempt
+    return gc.run_minutes(run_params(wildcards)) * attempt
 
 
 def series_groups(name):
@@ -151,31 +127,8 @@ def late_groups():
     return [(model, value, *series_groups(name)) for model, value, name in LATE_VARIANTS]
 
 
-def late_sticky_options():
-    """The sticky gas at the late ensemble's n, L, seed count and end time (its own seed stream)."""
-    spec = BEYOND["late"]
-    ens = ensemble(spec["ensemble"])
-    points = []
-    for n in ens["n"]:
-        seeds = [gw.stream_seed(f"{ens['seed_stream']}-sticky", n, 0.0, s) for s in gw.seeds_for(ens, n)]
-        points.append(dict(n=int(n), length=float(ens["length_per_grain"]) * n, seeds=seeds, omega0=gw.omega0(ens, n),
-                           collision_times=float(ens["collision_times"])))
-    return dict(points=points, record_points=int(spec.get("sticky_points", 161)))
-
-
 def regularization_inputs():
     return {f"{scene}/{model}/{value}": ensemble_runs(name) for scene, model, value, name in REG_VARIANTS}
-
-
-def regularization_references():
-    """{scene: [model, value]}: each scene's own regularisation, the reference of the paired comparison."""
-    out = {}
-    for scene in config.get("regularization_study", {}).get("scenes", {}):
-        ens = ensemble(scene)
-        model = ens.get("regularization", "none")
-        if model in ("tc", "cutoff"):
-            out[scene] = [model, float(ens["t_c" if model == "tc" else "delta"])]
-    return out
 
 
 def regularization_variants():

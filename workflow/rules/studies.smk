@@ -62,7 +62,7 @@ rule clusters:
         options=dict(
             gap_fraction=config["figures"]["clusters"]["gap_fraction"],
             min_grains=config["figures"]["clusters"]["min_grains"],
-            seed=figure_seed(),
+            seed=gc.figure_seed(config),
         ),
         code=gs.digest("clusters", "compute"),
     localrule: True
@@ -135,7 +135,7 @@ rule late_sticky:
         f"{OUT}/logs/late_sticky.log",
     params:
         step="late_sticky",
-        options=late_sticky_options(),
+        options=gc.late_sticky_options(config),
         engine=ENGINE,
         code=gs.digest("late", "compute"),
     run:
@@ -155,10 +155,10 @@ rule late:
         study="late",
         load=dict(groups=[(model, value, runs) for model, value, _, runs in late_groups()]),
         options=dict(
-            decades=BEYOND["late"].get("decades", 2.0),
-            min_haff_times=BEYOND["late"].get("min_haff_times", 10.0),
-            gap_fraction=BEYOND["late"].get("gap_fraction", 0.1),
-            profile_grains=BEYOND["late"].get("profile_grains", 10000),
+            decades=BEYOND["late"]["decades"],
+            min_haff_times=BEYOND["late"]["min_haff_times"],
+            gap_fraction=BEYOND["late"]["gap_fraction"],
+            profile_grains=BEYOND["late"]["profile_grains"],
         ),
         code=gs.digest("late", "compute"),
     localrule: True
@@ -193,7 +193,7 @@ rule regularization:
     params:
         step="compute",
         study="regularization",
-        options=dict(scenes=config["regularization_study"]["scenes"], references=regularization_references()),
+        options=dict(scenes=config["regularization_study"]["scenes"], references=gc.regularization_references(config)),
         code=gs.digest("regularization", "compute"),
     localrule: True
     run:
