@@ -265,6 +265,62 @@ def _check_grids(name, ens):
             )
 
 
+def _run_check(key, **kw):
+    """``kw`` through the engine's own validation, the error naming the config key."""
+    try:
+        RunParameters(**kw)
+    except (ParameterError, TypeError, ValueError) as err:
+        raise ConfigError(f"config: {key}: {err}") from None
+
+
+def _check_engine_scenes(config):
+    """The scenes that run the engine themselves: every run they will make, checked now."""
+    depth = config["haff_fit"]["depth"]
+    if not depth[0] < depth[1]:
+        raise ConfigError(f"config: haff_fit.depth must be [lower, upper] with lower < upper (cooling depths ln(T0/T)); got {depth}")
+    cmap = config["figures"].get("style", {}).get("cmap")
+    if cmap is not None:
+        import matplotlib
+
+        if cmap not in matplotlib.colormaps:
+            raise ConfigError(f"config: figures.style.cmap must be a matplotlib colormap (e.g. viridis, plasma, cividis); got {cmap!r}")
+    for key in ("chaos", "shape"):
+        name = config.get("beyond", {}).get(key)
+        if name is not None and name not in config["ensembles"]:
+            raise ConfigError(f"config: beyond.{key} must name an ensemble ({', '.join(sorted(config['ensembles']))}); got {name!r}")
+    for i, name in enumerate(config.get("beyond", {}).get("k_windows", {}).get("ensembles", [])):
+        if name not in config["ensembles"]:
+            raise ConfigError(f"config: beyond.k_windows.ensembles[{i}] must name an ensemble; got {name!r}")
+    for key in ("uniform", "gaussian"):
+        name = config.get("error_vs_cpu", {}).get("ensembles", {}).get(key)
+        if name is not None and name not in config["ensembles"]:
+            raise ConfigError(f"config: error_vs_cpu.ensembles.{key} must name an ensemble; got {name!r}")
+    res = config.get("resolution")
+    if res:
+        snaps = [float(s) for s in res["snapshots"]]
+        if snaps != sorted(snaps) or (snaps and not 0 < snaps[0] and snaps[-1] <= float(res["tau_end"])):
+            raise ConfigError(f"config: resolution.snapshots must increase within (0, tau_end = {res['tau_end']}]; got {res['snapshots']}")
+        for model, key in (("tc", "t_c"), ("cutoff", "delta")):
+            for value in res[key][:1]:
+                _run_check(f"resolution ({key} = {value})", **res["case"], tau_end=float(res["tau_end"]), snapshot_tau=snaps,
+                           regularization=model, **{key: float(value)})
+    num = config.get("numerics")
+    if num:
+        for tau in num["ledger"]["tau_end"]:
+            _run_check(f"numerics.ledger (tau_end = {tau})", **{**num["ledger"]["base"], "tau_end": float(tau)})
+        for t in num["elastic"]["t_end"]:
+            _run_check(f"numerics.elastic (t_end = {t})", **{**num["elastic"]["base"], "t_end": float(t)})
+    if config.get("stiff"):
+        from .analysis.cases import stiff_cases
+
+        try:
+            cases = stiff_cases(config["stiff"])
+        except (KeyError, TypeError, ValueError) as err:
+            raise ConfigError(f"config: stiff: a case could not be made from base and variations ({type(err).__name__}: {err})") from None
+        for name, _, _, _, kw in cases:
+            _run_check(f"stiff ({name})", **kw)
+
+
 def expand(config):
     """The checked, expanded config (a new dict; ``config`` is left alone).
 
@@ -289,6 +345,7 @@ def expand(config):
     _check_references(config)
     for name, ens in config["ensembles"].items():
         _check_ensemble(name, ens)
+    _check_engine_scenes(config)
     return config
 
 

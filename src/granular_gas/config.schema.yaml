@@ -89,8 +89,8 @@ properties:
     properties:
       replicates: {type: integer, minimum: 3, description: "Independent replicate ensembles (at least 10 for a useful ratio: its relative error is about 1/sqrt(2(R-1)))."}
       seeds: {type: integer, minimum: 2, description: Seeds per (n, alpha) point of one replicate.}
-      n: {type: array, minItems: 1, items: {type: integer, minimum: 2}, description: Numbers of grains (L = n).}
-      alpha: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, description: Restitution coefficients.}
+      n: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 2}, description: Numbers of grains (L = n).}
+      alpha: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, description: Restitution coefficients.}
       haff_times: {type: number, exclusiveMinimum: 0, description: "Run length in Haff times 1/(1 - alpha^2)."}
       points: {type: integer, minimum: 10, description: Temperature records per run.}
       init: {enum: [uniform, gaussian], default: uniform, description: Initial velocity distribution.}
@@ -164,6 +164,7 @@ properties:
         type: array
         items: {enum: [walls, periodic]}
         minItems: 1
+        uniqueItems: true
       regularizations:
         type: object
         description: "none: {}, tc: {t_c_rel}, cutoff: {delta_rel}; t_c in units of (L/n)/v_max, delta in units of v_max."
@@ -186,9 +187,9 @@ properties:
     properties:
       case: {type: object, description: "simulate keywords of the case (n, length, alpha, boundary, init)."}
       tau_end: {type: number, exclusiveMinimum: 0, description: End of every run in tau.}
-      snapshots: {type: array, items: {type: number, minimum: 0}, description: Snapshot tau whose gaps are inspected.}
-      t_c: {type: array, items: {type: number, exclusiveMinimum: 0}, description: TC model contact times (physical time).}
-      delta: {type: array, items: {type: number, exclusiveMinimum: 0}, description: Velocity cutoffs.}
+      snapshots: {type: array, items: {type: number, minimum: 0}, uniqueItems: true, description: Snapshot tau whose gaps are inspected (increasing).}
+      t_c: {type: array, items: {type: number, exclusiveMinimum: 0}, uniqueItems: true, description: TC model contact times (physical time).}
+      delta: {type: array, items: {type: number, exclusiveMinimum: 0}, uniqueItems: true, description: Velocity cutoffs.}
       seeds: {type: integer, minimum: 1, description: Runs per parameter value.}
 
   numerics:
@@ -202,13 +203,13 @@ properties:
         required: [base, tau_end]
         properties:
           base: {type: object, description: Keyword arguments of simulate.}
-          tau_end: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+          tau_end: {type: array, items: {type: number, minimum: 0}, minItems: 1, uniqueItems: true}
       elastic:
         type: object
         required: [base, t_end]
         properties:
           base: {type: object, description: "Keyword arguments of simulate (alpha = 1)."}
-          t_end: {type: array, items: {type: number, minimum: 0}, minItems: 1}
+          t_end: {type: array, items: {type: number, minimum: 0}, minItems: 1, uniqueItems: true}
 
   regularization_study:
     type: object
@@ -226,8 +227,8 @@ properties:
             gap_fraction: {type: number, exclusiveMinimum: 0}
             min_grains: {type: integer, minimum: 2}
             kurtosis_tau: {type: array, items: {type: number, minimum: 0}}
-      tc: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, description: "t_c values (physical time)."}
-      cutoff: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, description: "delta values (physical velocity)."}
+      tc: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, uniqueItems: true, description: "t_c values (physical time)."}
+      cutoff: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, uniqueItems: true, description: "delta values (physical velocity)."}
       seeds: {type: integer, minimum: 2}
 
   error_vs_cpu:
@@ -243,7 +244,7 @@ properties:
         properties:
           uniform: {type: string}
           gaussian: {type: string}
-      seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1, description: Numbers of seeds in the ladder.}
+      seeds: {type: array, items: {type: integer, minimum: 2}, minItems: 1, uniqueItems: true, description: Numbers of seeds in the ladder.}
       targets: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "Errors for which the cheapest (n, seeds) is named."}
 
   beyond:
@@ -256,7 +257,7 @@ properties:
         additionalProperties: false
         required: [ensembles, windows]
         properties:
-          ensembles: {type: array, items: {type: string}, minItems: 1, description: "Ensembles compared (start x boundary)."}
+          ensembles: {type: array, items: {type: string}, minItems: 1, uniqueItems: true, description: "Ensembles compared (start x boundary)."}
           windows:
             type: object
             description: "Named fit windows in cooling depth ln(T0/T)."
