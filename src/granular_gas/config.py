@@ -35,7 +35,8 @@ class ConfigError(ValueError):
 def schema():
     import yaml
 
-    return yaml.safe_load(SCHEMA_PATH.read_text())
+    # libyaml's parser where installed: the pure-Python one takes about a second for the schema
+    return yaml.load(SCHEMA_PATH.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
 def _pattern(text):
