@@ -1,6 +1,7 @@
-# Each study's compute: inputs -> its tables (CSV).  Pure analysis, except
-# numerics, which runs its own engine cases.  Tables and figures of a study
-# are named in common.smk (TABLES, FIGURES).
+# Each study's compute: inputs -> its tables (CSV).  Analysis of the run files,
+# except the engine steps (calibration, late_sticky, resolution, numerics),
+# which run their own simulations in memory.  Tables and figures of a study are
+# named in granular_gas.studies (TABLES, FIGURES).
 
 
 rule haff:

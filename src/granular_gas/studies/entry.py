@@ -1,4 +1,4 @@
-"""The one entry point of the workflow's rules: ``run(snakemake)``.
+"""The one entry point of the workflow's rules: ``run_rule(input, output, params, log)``.
 
 A rule names its step (``params.step``) and, for a study step, its study
 (``params.study``); everything else it passes is the step's own arguments.
