@@ -40,11 +40,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("name", help="the entry's key in costs.json (e.g. tests, default_run)")
     parser.add_argument("--cwd", default=str(ROOT), help="where the command runs (default: this checkout)")
-    parser.add_argument("command", nargs=argparse.REMAINDER, help="the command, after --")
-    args = parser.parse_args(argv)
-    command = args.command[1:] if args.command[:1] == ["--"] else args.command
-    if not command:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if "--" not in argv or argv.index("--") == len(argv) - 1:
         parser.error("give the command after --")
+    cut = argv.index("--")
+    args, command = parser.parse_args(argv[:cut]), argv[cut + 1:]
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=args.cwd, capture_output=True, text=True).stdout.strip()
     load_before = os.getloadavg()[0]
     start = time.perf_counter()
