@@ -197,9 +197,10 @@ calibration:
 
 stiff:
   # one case per variation x boundary x regularisation, each a single run that
-  # must end by its budget with a readable status (tables/stiff_cases.csv)
+  # must end by its budget with a readable status (tables/stiff_cases.csv); an
+  # event budget only: a wall-clock one would make the table depend on the load
   base: {n: 1000, length_per_grain: 1.0, alpha: 0.9, v_max: 1.0, tau_end: 100}
-  budget: {max_events: 20000000, wall_time: 30.0}
+  budget: {max_events: 20000000}
   boundaries: [walls, periodic]
   regularizations:
     none: {}

@@ -186,3 +186,11 @@ def test_scheduler_requests_grow_with_the_run():
     small, big = dict(n=1000, tau_end=10.0), dict(n=10**6, tau_end=10.0, snapshot_tau=[1.0, 2.0])
     assert gc.run_memory_mb(big) >= estimated_memory(10**6, 2) / 1e6 > gc.run_memory_mb(small)
     assert gc.run_minutes(small) == 5 and gc.run_minutes(dict(n=10**7, tau_end=1e4)) > 5
+
+
+@pytest.mark.parametrize("presets", [(), ("quick",), ("checks",)])
+def test_the_shipped_configs_set_no_wall_clock_budget(presets):
+    # a run stopped by the clock on a loaded machine would change the published tables
+    # (a stiff case ended 'wall_time' in one quick run and 'event_budget' in another)
+    out = gc.expand(load(*presets))
+    assert "wall_time" not in out["stiff"].get("budget", {})

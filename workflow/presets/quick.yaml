@@ -39,7 +39,7 @@ ensembles:
 figures:
   temperature: {n: 1000}
 stiff:
-  budget: {max_events: 2000000, wall_time: 5.0}
+  budget: {max_events: 2000000}
 calibration: {replicates: 12, n: [300, 1000]}
 resolution: {case: {n: 200, length: 2000.0}, tau_end: 300, snapshots: [150, 300], t_c: [1.0e-8, 1.0e-4], delta: [1.0e-4], seeds: 1}
 numerics:
