@@ -35,7 +35,7 @@ def _compile_once(tmp_path_factory):
     """
     import fcntl
 
-    lock = tmp_path_factory.getbasetemp().parent / "granular-gas-compile.lock"
+    lock = run_folder(tmp_path_factory) / "granular-gas-compile.lock"
     with open(lock, "w") as f:
         fcntl.flock(f, fcntl.LOCK_EX)
         gg.warm_up()
@@ -151,10 +151,31 @@ def planned(wd):
     return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", table, re.M)}
 
 
+def run_folder(tmp_path_factory):
+    """A folder of this test run shared by all its pytest-xdist workers."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
 @pytest.fixture(scope="session")
 def quick_workflow(tmp_path_factory):
-    """A temporary copy of the workflow after one full local run of the quick preset."""
-    wd = tmp_path_factory.mktemp("wf")
-    copy_workflow(wd)
-    snakemake(wd)
+    """A temporary copy of the workflow after one full local run of the quick preset.
+
+    One per test run, not per worker: the first worker that asks builds it
+    under a lock, the others wait for it (the SLURM test asks only after its
+    own run, so the two quick runs go on side by side).  Its users that edit
+    it restore every file, and all of them but the SLURM test's comparison
+    run on one worker (SHARED_FIXTURES)."""
+    import fcntl
+
+    base = run_folder(tmp_path_factory)
+    wd, done = base / "quick-workflow", base / "quick-workflow.done"
+    with open(base / "quick-workflow.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not done.exists():
+            shutil.rmtree(wd, ignore_errors=True)
+            wd.mkdir()
+            copy_workflow(wd)
+            snakemake(wd)
+            done.write_text("built\n")
     return wd

@@ -34,7 +34,7 @@ def cluster(tmp_path_factory):
         assert "running" not in status.stdout, status.stdout
 
 
-def test_quick_preset_through_slurm_equals_the_local_run(cluster, quick_workflow, tmp_path):
+def test_quick_preset_through_slurm_equals_the_local_run(cluster, tmp_path, request):
     wd = tmp_path / "wf"
     wd.mkdir()
     copy_workflow(wd)
@@ -51,6 +51,8 @@ def test_quick_preset_through_slurm_equals_the_local_run(cluster, quick_workflow
     logs = list((wd / ".snakemake" / "slurm_logs").rglob("*.log"))
     assert logs, proc.stdout[-2000:]
     assert any("simulations" in str(p) or "group" in str(p) for p in logs)
+    # the local run asked for only now: it is built beside this one (conftest.quick_workflow)
+    quick_workflow = request.getfixturevalue("quick_workflow")
     local = sorted((quick_workflow / "out" / "runs").rglob("*.nc"))
     remote = sorted((wd / "out" / "runs").rglob("*.nc"))
     assert [p.relative_to(quick_workflow / "out") for p in local] == [p.relative_to(wd / "out") for p in remote]
