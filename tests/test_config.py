@@ -61,6 +61,7 @@ BAD = [
     # every key is checked before any job (issue 24, items 7 and 14)
     ("duplicate seeds", lambda c: c["error_vs_cpu"].__setitem__("seeds", [2, 2, 3]), ["config: error_vs_cpu.seeds", "non-unique"]),
     ("snapshots out of order", lambda c: c["resolution"].__setitem__("snapshots", [300, 150]), ["resolution.snapshots must increase", "[300, 150]"]),
+    ("a snapshot after the end", lambda c: c["resolution"].__setitem__("snapshots", [c["resolution"]["tau_end"] * 2]), ["resolution.snapshots must increase within (0, tau_end"]),
     ("a ledger base the engine refuses", lambda c: c["numerics"]["ledger"]["base"].__setitem__("n", -5), ["config: numerics.ledger (tau_end", "n must be"]),
     ("an empty fit window", lambda c: c["haff_fit"].__setitem__("depth", [1.0, 0.0]), ["haff_fit.depth must be [lower, upper]", "[1.0, 0.0]"]),
     ("no such colormap", lambda c: c["figures"].setdefault("style", {}).__setitem__("cmap", "no_such_cmap"), ["figures.style.cmap must be a matplotlib colormap", "'no_such_cmap'"]),

@@ -201,6 +201,14 @@ def _check_references(config):
             raise ConfigError(f"config: {key} must name an ensemble ({', '.join(sorted(names))}); got {name!r}")
         return config["ensembles"][name]
 
+    beyond = config.get("beyond", {})
+    for key in ("chaos", "shape"):
+        if beyond.get(key) is not None:
+            ens(f"beyond.{key}", beyond[key])
+    for i, name in enumerate(beyond.get("k_windows", {}).get("ensembles", [])):
+        ens(f"beyond.k_windows.ensembles[{i}]", name)
+    for key, name in config.get("error_vs_cpu", {}).get("ensembles", {}).items():
+        ens(f"error_vs_cpu.ensembles.{key}", name)
     fig = config["figures"]
     haff = ens("haff_fit.ensemble", config["haff_fit"]["ensemble"])
     t = fig["temperature"]
@@ -285,21 +293,10 @@ def _check_engine_scenes(config):
 
         if cmap not in matplotlib.colormaps:
             raise ConfigError(f"config: figures.style.cmap must be a matplotlib colormap (e.g. viridis, plasma, cividis); got {cmap!r}")
-    for key in ("chaos", "shape"):
-        name = config.get("beyond", {}).get(key)
-        if name is not None and name not in config["ensembles"]:
-            raise ConfigError(f"config: beyond.{key} must name an ensemble ({', '.join(sorted(config['ensembles']))}); got {name!r}")
-    for i, name in enumerate(config.get("beyond", {}).get("k_windows", {}).get("ensembles", [])):
-        if name not in config["ensembles"]:
-            raise ConfigError(f"config: beyond.k_windows.ensembles[{i}] must name an ensemble; got {name!r}")
-    for key in ("uniform", "gaussian"):
-        name = config.get("error_vs_cpu", {}).get("ensembles", {}).get(key)
-        if name is not None and name not in config["ensembles"]:
-            raise ConfigError(f"config: error_vs_cpu.ensembles.{key} must name an ensemble; got {name!r}")
     res = config.get("resolution")
     if res:
         snaps = [float(s) for s in res["snapshots"]]
-        if snaps != sorted(snaps) or (snaps and not 0 < snaps[0] and snaps[-1] <= float(res["tau_end"])):
+        if snaps != sorted(snaps) or (snaps and not (0 < snaps[0] and snaps[-1] <= float(res["tau_end"]))):
             raise ConfigError(f"config: resolution.snapshots must increase within (0, tau_end = {res['tau_end']}]; got {res['snapshots']}")
         for model, key in (("tc", "t_c"), ("cutoff", "delta")):
             for value in res[key][:1]:
