@@ -64,3 +64,12 @@ def test_the_first_screen_quotes_the_recorded_costs():
         assert minutes and "docs/benchmarks/costs.json" in comment, comment
         assert int(minutes.group(1)) == round(costs[key]["wall_s"] / 60), (comment, costs[key])
         assert costs[key]["returncode"] == 0 and costs[key]["cpus"] >= 1 and "load_before" in costs[key]
+
+
+def test_the_testing_page_states_the_worker_count_pyproject_sets():
+    import re
+
+    addopts = re.search(r'addopts = "([^"]*)"', (ROOT / "pyproject.toml").read_text()).group(1)
+    workers = int(re.search(r"-n (\d+)", addopts).group(1))
+    words = {2: "two", 3: "three", 4: "four"}[workers]
+    assert f"the whole suite on {words}\npytest-xdist workers" in (ROOT / "docs" / "testing.md").read_text()
