@@ -51,6 +51,11 @@ def pytest_collection_modifyitems(config, items):
         groups = [group for name, group in SHARED_FIXTURES.items() if name in getattr(item, "fixturenames", ())]
         if groups:
             item.add_marker(pytest.mark.xdist_group(groups[0]))
+    # longest first, so the short unit tests fill the workers' ends: pytest-xdist
+    # hands out the shared groups first, then the other tests in this order (the
+    # SLURM test, alone the longest, no longer waits behind a random share of the
+    # suite); pytest-randomly's shuffle stays within each class (it runs before)
+    items.sort(key=lambda item: 0 if item.get_closest_marker("slurm") else 1 if item.get_closest_marker("workflow") else 2)
 
 
 def three_grain_collisions(alpha, v=(1, 0, -1), left_first=True, limit=100_000):

@@ -2,13 +2,18 @@
 quick workflow after its run: the page's config file, its dry run (only the new
 ensemble's jobs and the haff scene's), its real run, and the way back."""
 
+import os
 import re
+import shlex
 import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 import yaml
 
-from conftest import ROOT, snakemake
+from conftest import ROOT, snakemake, workflow_env
 from granular_gas.studies.tables import read_csv
 
 pytestmark = pytest.mark.workflow
@@ -20,6 +25,21 @@ OTHER_SCENES = {"clusters", "velocity", "k_windows", "chaos", "late", "shape", "
 
 def page_blocks(kind):
     return re.findall(rf"```{kind}\n(.*?)```", PAGE.read_text(), re.S)
+
+
+def page_commands():
+    """The page's commands on the quick preset, in its order: the dry run, the run, the report."""
+    lines = [" ".join(line.split()) for block in page_blocks("bash") for line in block.splitlines()]
+    return [line for line in lines if "workflow/presets/quick.yaml my-scene.yaml" in line]
+
+
+def page_step(wd, command):
+    """A command of the page as written, on the copy (whose quick preset is quick.yaml, results under out/)."""
+    line = command.replace("workflow/presets/quick.yaml", "quick.yaml").replace("--cores all", "--cores 2")
+    env = workflow_env(wd, {"PATH": str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")})
+    proc = subprocess.run(["bash", "-c", line], cwd=wd, env=env, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, f"{command!r}:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+    return proc
 
 
 def jobs(proc):
@@ -39,19 +59,25 @@ def scene(quick_workflow, tmp_path_factory):
     (wd / "my-scene.yaml").write_text(page_blocks("yaml")[0])
     figures = ("fig2_temperature.png", "fig6_clusters.png")
     steps = {"wd": wd, "before": {f: (wd / "out" / "figures" / f).stat().st_mtime_ns for f in figures}}
-    steps["dry run"] = jobs(snakemake(wd, "--configfile", "quick.yaml", "my-scene.yaml", "-n"))
-    snakemake(wd, "--configfile", "quick.yaml", "my-scene.yaml")
+    dry, run, report = page_commands()
+    steps["dry run"] = jobs(page_step(wd, dry))
+    page_step(wd, run)
     steps["after"] = {f: (wd / "out" / "figures" / f).stat().st_mtime_ns for f in figures}
-    steps["second dry run"] = jobs(snakemake(wd, "--configfile", "quick.yaml", "my-scene.yaml", "-n"))
+    steps["second dry run"] = jobs(page_step(wd, dry))
+    page_step(wd, report)
+    steps["report"] = wd / shlex.split(report)[-1]
     steps["way back"] = jobs(snakemake(wd, "-n"))
     return steps
 
 
-def test_the_page_shows_the_commands_the_test_runs():
-    commands = "\n".join(page_blocks("bash"))
-    assert "snakemake -n --configfile workflow/presets/quick.yaml my-scene.yaml" in commands
-    assert "snakemake --cores all --configfile workflow/presets/quick.yaml my-scene.yaml" in commands
-    assert "--configfile workflow/presets/quick.yaml my-scene.yaml --report" in commands
+def test_the_page_shows_a_dry_run_a_run_and_a_report():
+    dry, run, report = page_commands()
+    assert " -n " in f"{dry} " and "--cores" in run and "--report" in report
+
+
+def test_the_pages_report_is_built(scene):
+    html = scene["report"]
+    assert html.stat().st_size > 100_000 and b"<html" in html.read_bytes()[:2000].lower()
 
 
 def test_the_scene_file_is_what_the_page_says():

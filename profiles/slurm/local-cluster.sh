@@ -3,6 +3,7 @@
 # profile: Debian's munge, slurmctld and slurmd, started as plain daemons with
 # pid files under one state folder, and stopped by those pids.  Needs root.
 #
+#   profiles/slurm/local-cluster.sh install  # only install the Debian packages (if missing)
 #   profiles/slurm/local-cluster.sh start    # install if needed, start, wait until `srun true` works
 #   profiles/slurm/local-cluster.sh status
 #   profiles/slurm/local-cluster.sh stop     # stop exactly what start started, remove the state
@@ -23,13 +24,17 @@ MUNGE=${GG_MUNGE_DIR:-/run/granular-gas-munge}
 log() { echo "local-cluster: $*" >&2; }
 
 install_packages() {
-    if command -v slurmctld >/dev/null && command -v slurmd >/dev/null && command -v munged >/dev/null && command -v sbatch >/dev/null; then
-        return
+    # one install at a time: `start` waits for an `install` already under way (.ci/run);
+    # the lock's descriptor is closed again so that no daemon inherits it
+    exec 9>/tmp/granular-gas-slurm-install.lock
+    flock 9
+    if ! { command -v slurmctld && command -v slurmd && command -v munged && command -v sbatch; } >/dev/null; then
+        log "installing munge, slurmctld, slurmd, slurm-client (Debian packages)"
+        export DEBIAN_FRONTEND=noninteractive
+        apt-get update -qq >/dev/null
+        apt-get install -y -qq munge slurmctld slurmd slurm-client >/dev/null
     fi
-    log "installing munge, slurmctld, slurmd, slurm-client (Debian packages)"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq >/dev/null
-    apt-get install -y -qq munge slurmctld slurmd slurm-client >/dev/null
+    exec 9>&-
 }
 
 write_conf() {
@@ -126,8 +131,9 @@ status() {
 }
 
 case "${1:-}" in
+    install) install_packages ;;
     start) start ;;
     stop) stop ;;
     status) status ;;
-    *) echo "usage: $0 start|status|stop" >&2; exit 2 ;;
+    *) echo "usage: $0 install|start|status|stop" >&2; exit 2 ;;
 esac
