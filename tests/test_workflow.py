@@ -170,13 +170,14 @@ def test_report_contains_every_figure(done):
         assert f in html
 
 
-def test_a_published_quick_run_republishes_byte_for_byte(tmp_path):
+def test_a_published_quick_run_republishes_byte_for_byte(tmp_path, request):
     """A quick run with publishing on, in a git copy of the project, changes only
     the gallery and the README's block; drawing every figure and the block again
     from its tables republishes the very same bytes, so the tree stays clean:
     no date, timing, path or machine load leaks into what is published.  (The
     runs themselves are reproducible bit for bit: test_output, test_slurm.)
-    Its own copy, not the session's quick run, so that it runs beside it."""
+    The session's quick run supplies the results (asked for in the test, not as a
+    fixture argument, so that this test is not tied to the quick run's worker)."""
     import shutil
 
     from granular_gas import studies
@@ -187,21 +188,28 @@ def test_a_published_quick_run_republishes_byte_for_byte(tmp_path):
     for name in ("README.md", ".gitignore"):
         shutil.copy(ROOT / name, repo / name)
     shutil.copytree(ROOT / "docs", repo / "docs")
-    cfg = yaml.safe_load((repo / "quick.yaml").read_text())
-    cfg.update(outdir="results/quick", publish=True)  # an ignored outdir, as the preset's own
-    (repo / "quick.yaml").write_text(yaml.safe_dump(cfg))
 
     def git(*args):
         return subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=repo,
                               capture_output=True, text=True, check=True).stdout
 
     git("init", "-q")
+    (repo / ".git" / "info" / "exclude").write_text("/out/\n")  # the quick run's outdir, ignored like results/
     git("add", "-A")
     git("commit", "-qm", "the project")
-    snakemake(repo)
+    # the finished quick run, results and Snakemake's records (mtimes kept: nothing is stale)
+    quick = request.getfixturevalue("quick_workflow")
+    shutil.copytree(quick / "out", repo / "out", symlinks=True)
+    shutil.copytree(quick / ".snakemake" / "metadata", repo / ".snakemake" / "metadata")
+    cfg = yaml.safe_load((repo / "quick.yaml").read_text())
+    cfg["publish"] = True
+    (repo / "quick.yaml").write_text(yaml.safe_dump(cfg))
+    git("commit", "-qam", "publish on")
+    proc = snakemake(repo)
+    assert "rule simulate" not in proc.stdout + proc.stderr  # the quick run's results were reused
     changed = {line[3:] for line in git("status", "--porcelain", "--untracked-files=all").splitlines()}
     gallery = {f"docs/figures/{stem}.png" for figures in studies.FIGURES.values() for stem, _, _ in figures.values()}
-    assert "README.md" in changed and changed <= {"README.md"} | gallery, changed  # nothing else, nothing untracked
+    assert "README.md" in changed and changed <= {"README.md", "docs/results.md"} | gallery, changed  # nothing else, nothing untracked
     git("commit", "-qam", "published")
     redraw = [f"{study}_figures" for study in studies.FIGURES] + ["readme_block"]
     proc = snakemake(repo, "--forcerun", *redraw)
