@@ -20,8 +20,8 @@ import warnings
 
 import numpy as np
 
-from . import observations as O
-from .impl import layout as L
+from . import observations
+from .impl import layout
 from .impl.observe import sum_squares
 from .params import RunParameters
 from .result import STATUS_MESSAGES, RunInterrupted, RunResult, RunStoppedEarly  # noqa: F401 (re-exported)
@@ -57,6 +57,11 @@ CLOCK_MIN_COLLISIONS = 64
 CLOCK_SAMPLES = 4096
 
 
+# kernel status codes that end a run by themselves, and the run's status then
+# (the others: go on, or the cases handled in Run.execute)
+KERNEL_ENDS = {layout.ST_NO_EVENTS: "no_more_collisions", layout.ST_NONFINITE: "non_finite", layout.ST_STUCK: "queue_stuck"}
+
+
 class ClockSeries:
     """The run's own samples of (tau, ln T, ln t, zero-time collisions) at
     N = 0, step, 2 step, ... collisions, and at its end."""
@@ -75,7 +80,7 @@ class ClockSeries:
             self.count = kept.shape[0]
             self.data[: self.count] = kept
             self.step *= 2
-        self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[L.E_NZERO]))
+        self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[layout.E_NZERO]))
         self.count += 1
         self.last = n_now
         self.next = max(self.count * self.step, n_now + 1)
@@ -83,7 +88,7 @@ class ClockSeries:
     def finish(self, n_now, state):
         """The end of the run, if it is not a sample already (it may lie off the grid)."""
         if n_now != self.last:
-            self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[L.E_NZERO]))
+            self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[layout.E_NZERO]))
             self.count += 1
             self.last = n_now
 
@@ -139,7 +144,7 @@ class Run:
         self.snapshots = []
         self.histograms = []
         self.moments = []
-        self.histogram_edges = O.histogram_edges(params.histogram_range, params.histogram_bins)
+        self.histogram_edges = observations.histogram_edges(params.histogram_range, params.histogram_bins)
         self.collapse = None
         self.clock = ClockSeries(self.n)
         self.status = None
@@ -159,49 +164,49 @@ class Run:
             r["ln_T"].append(st.ln_temperature())
             r["t"].append(st.physical_time())
             r["ln_t"].append(st.ln_time())
-            r["wall_hits"].append(int(st.es[L.E_NWALL]))
-            r["zero_time"].append(int(st.es[L.E_NZERO]))
-            r["tc_elastic"].append(int(st.es[L.E_NTC]))
-            r["cutoff_elastic"].append(int(st.es[L.E_NCUT]))
-            count = int(st.es[L.E_R_COUNT])
-            r["R"].append(st.ef[L.E_R_ACC] / (4.0 * count) if count else 0.0)
-            st.ef[L.E_R_ACC] = 0.0
-            st.es[L.E_R_COUNT] = 0
+            r["wall_hits"].append(int(st.es[layout.E_NWALL]))
+            r["zero_time"].append(int(st.es[layout.E_NZERO]))
+            r["tc_elastic"].append(int(st.es[layout.E_NTC]))
+            r["cutoff_elastic"].append(int(st.es[layout.E_NCUT]))
+            count = int(st.es[layout.E_R_COUNT])
+            r["R"].append(st.ef[layout.E_R_ACC] / (4.0 * count) if count else 0.0)
+            st.ef[layout.E_R_ACC] = 0.0
+            st.es[layout.E_R_COUNT] = 0
         if "snapshot" in wanted:
             h = st.gaps()
-            x, gap = O.snapshot(h, st.unwrapped_positions(h), self.n, self.p.length, st.ring)
+            x, gap = observations.snapshot(h, st.unwrapped_positions(h), self.n, self.p.length, st.ring)
             self.snapshots.append((tau, x, np.ldexp(st.v, -st.k), gap))
         if "histogram" in wanted or "moments" in wanted:
-            c = O.scaled_velocities(st.v)
+            c = observations.scaled_velocities(st.v)
             if "histogram" in wanted:
-                self.histograms.append((tau, st.ln_temperature(), *O.histogram(c, self.histogram_edges)))
+                self.histograms.append((tau, st.ln_temperature(), *observations.histogram(c, self.histogram_edges)))
             if "moments" in wanted:
-                self.moments.append((tau, *O.moments(c)))
+                self.moments.append((tau, *observations.moments(c)))
 
     def _record_collapse(self):
         """The collapse's grains and its onset: the first zero-time collision
         among them (the merge or the long zero-time run that revealed it
         comes later, as the relative velocities decay to round-off)."""
         st = self.state
-        grain = int(st.es[L.E_COLLAPSE_GRAIN])
+        grain = int(st.es[layout.E_COLLAPSE_GRAIN])
         h = st.gaps()
-        lo, hi, where = O.collapse_cluster(h, st.unwrapped_positions(h), grain, self.n, self.p.length)
+        lo, hi, where = observations.collapse_cluster(h, st.unwrapped_positions(h), grain, self.n, self.p.length)
         rows = st.xref[lo : hi + 1]  # row 0 (no zero-time event yet) says -1
-        first = st.cold[rows, L.C_ZFIRST]
+        first = st.cold[rows, layout.C_ZFIRST]
         seen = first >= 0
         if seen.any():
             k = int(np.argmin(np.where(seen, first, np.inf)))
             onset_n = int(first[k])
-            onset_t = st.cold[rows[k], L.C_ZFIRST_T]
+            onset_t = st.cold[rows[k], layout.C_ZFIRST_T]
         else:
-            onset_n = int(st.es[L.E_COLLAPSE_N])
-            onset_t = st.ef[L.E_COLLAPSE_T]
+            onset_n = int(st.es[layout.E_COLLAPSE_N])
+            onset_t = st.ef[layout.E_COLLAPSE_T]
         self.collapse = {
             "tau": 2.0 * onset_n / self.n,
             "t": st.physical_time(onset_t),
             "ln_t": st.ln_time(onset_t),
             "detected_tau": 2.0 * st.ncoll / self.n,
-            "detected_t": st.physical_time(st.ef[L.E_COLLAPSE_T]),
+            "detected_t": st.physical_time(st.ef[layout.E_COLLAPSE_T]),
             "first_grain": lo,
             "last_grain": hi,
             "grains": hi - lo + 1,
@@ -256,33 +261,29 @@ class Run:
                 break
             target = min(points[next_point] if next_point < len(points) else n_end, n_end, self.clock.next)
             budget = int(min(chunk, max_events - self.events))
-            before = int(st.es[L.E_NCOLL] + st.es[L.E_NWALL])
+            before = int(st.es[layout.E_NCOLL] + st.es[layout.E_NWALL])
             c0 = time.perf_counter()
             status = st.advance(target, budget)
             elapsed = time.perf_counter() - c0
-            self.events += int(st.es[L.E_NCOLL] + st.es[L.E_NWALL]) - before
-            if status == L.ST_BUDGET:
+            self.events += int(st.es[layout.E_NCOLL] + st.es[layout.E_NWALL]) - before
+            if status == layout.ST_BUDGET:
                 if elapsed < 0.5 * CHUNK_SECONDS:
                     chunk = min(chunk * 2, 1 << 26)
                 elif elapsed > 2.0 * CHUNK_SECONDS:
                     chunk = max(chunk // 2, 1 << 10)
-            if status == L.ST_RENORM:
+            if status == layout.ST_RENORM:
                 if not st.renormalise():
                     self.status = "no_more_collisions"  # every grain is at rest
-            elif status == L.ST_TIME:
+            elif status == layout.ST_TIME:
                 # the kernel set the clock to t_stop: report t_end itself, not its round trip
                 st.t_final = p.t_end
                 self.status = "t_end"
-            elif status == L.ST_COLLAPSE:
+            elif status == layout.ST_COLLAPSE:
                 self._record_collapse()
                 if p.on_collapse == "stop":
                     self.status = "collapsed"
-            elif status == L.ST_NO_EVENTS:
-                self.status = "no_more_collisions"
-            elif status == L.ST_NONFINITE:
-                self.status = "non_finite"
-            elif status == L.ST_STUCK:
-                self.status = "queue_stuck"
+            else:
+                self.status = KERNEL_ENDS.get(status)
             if INTERRUPT.is_set():
                 raise RunInterrupted(f"interrupted at tau = {st.tau():.6g} (granular_gas.driver.INTERRUPT is set)")
             now = time.perf_counter()
@@ -309,17 +310,17 @@ class Run:
         p = self.p
         st = self.state
         ncoll = st.ncoll
-        nwall = int(st.es[L.E_NWALL])
+        nwall = int(st.es[layout.E_NWALL])
         exact = sum_squares(st.v)
         x_final = v_final = None
         if p.final_state:
-            x = O.fold(st.unwrapped_positions(st.gaps()), p.length, st.ring)
-            x_final, v_final = O.restart_state(x, np.ldexp(st.v, -st.k), st.ring)
+            x = observations.fold(st.unwrapped_positions(st.gaps()), p.length, st.ring)
+            x_final, v_final = observations.restart_state(x, np.ldexp(st.v, -st.k), st.ring)
         collapse = None
         if self.collapse is not None:
-            after = int(st.es[L.E_NZERO_AFTER])
+            after = int(st.es[layout.E_NZERO_AFTER])
             collapse = dict(self.collapse, zero_time_after=after,
-                            zero_time_fraction_after=after / max(1, ncoll + nwall - int(st.es[L.E_COLLAPSE_N])))
+                            zero_time_fraction_after=after / max(1, ncoll + nwall - int(st.es[layout.E_COLLAPSE_N])))
         histograms = _stacked(self.histograms, ("tau", "ln_T", "counts", "below", "above"))
         if histograms is not None:
             for key in ("counts", "below", "above"):
@@ -327,7 +328,7 @@ class Run:
             histograms["edges"] = self.histogram_edges
         moments = _stacked(self.moments, ("tau", "c2", "c4", "g1", "g3"))
         if moments is not None:
-            moments["chaos_rate"] = O.chaos_rate(moments["g1"], moments["g3"])
+            moments["chaos_rate"] = observations.chaos_rate(moments["g1"], moments["g3"])
         records = None
         if self.records["tau"]:
             records = {key: np.asarray(values, dtype=np.int64 if key in COUNTERS else float) for key, values in self.records.items()}
@@ -346,11 +347,11 @@ class Run:
             missing_records=tuple(missing_records(p, ncoll, self.observed)),
             collisions=ncoll,
             wall_hits=nwall,
-            zero_time_collisions=int(st.es[L.E_NZERO]),
-            tc_elastic_collisions=int(st.es[L.E_NTC]),
-            cutoff_elastic_collisions=int(st.es[L.E_NCUT]),
+            zero_time_collisions=int(st.es[layout.E_NZERO]),
+            tc_elastic_collisions=int(st.es[layout.E_NTC]),
+            cutoff_elastic_collisions=int(st.es[layout.E_NCUT]),
             renormalisations=st.renormalisations,
-            queue_rebuilds=int(st.qs[L.Q_REBUILDS]),
+            queue_rebuilds=int(st.qs[layout.Q_REBUILDS]),
             final_ln_T=st.ln_temperature(exact),
             final_t=st.physical_time(),
             final_ln_t=st.ln_time(),

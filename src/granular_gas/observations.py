@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .impl import engine as E
+from .impl import engine
 from .impl.observe import pair_moments, sum_squares
 
 
@@ -23,7 +23,7 @@ def gaps(t_int, rec, xref, cold, pk):
     order the dynamics guarantees.
     """
     out = np.empty(rec.shape[0])
-    E.gaps_at(t_int, rec, xref, cold, pk, out)
+    engine.gaps_at(t_int, rec, xref, cold, pk, out)
     return np.maximum(out, 0.0)
 
 

@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-from . import observations as O
-from .impl import engine as E
-from .impl import layout as L
-from .impl import queue as Q
+from . import observations
+from .impl import engine
+from .impl import layout
+from .impl import queue
 from .impl.observe import sum_squares
 
 LN2 = math.log(2.0)
@@ -51,14 +51,14 @@ class KernelState:
         self.ring = params.boundary == "periodic"
         x, v, self.com_removed = initial_state(params)
         # on a ring positions are anchored at the centre of mass, fixed in its frame
-        self.x_cm = O.mean(x) if self.ring else None
+        self.x_cm = observations.mean(x) if self.ring else None
         self.finite_start = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(v)))
-        rec, k0 = L.slot_records(params, x, v)
+        rec, k0 = layout.slot_records(params, x, v)
         del x, v  # before the other arrays: the peak memory is the run's own
         (self.rec, self.tcoll, self.xref, self.cold, self.rows, self.spill, self.qs, self.qf,
-         self.ef, self.es, self.pf, self.pk) = L.allocate(params, rec, k0, renorm_below)
-        self.k0 = int(self.es[L.E_K])
-        sumv2 = float(self.ef[L.E_SUMV2])
+         self.ef, self.es, self.pf, self.pk) = layout.allocate(params, rec, k0, renorm_below)
+        self.k0 = int(self.es[layout.E_K])
+        sumv2 = float(self.ef[layout.E_SUMV2])
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
         self.epoch_start = sumv2
         self.lost_fraction = 0.0  # energy lost so far, in units of the initial energy
@@ -71,30 +71,30 @@ class KernelState:
 
     @property
     def k(self):
-        return int(self.es[L.E_K])
+        return int(self.es[layout.E_K])
 
     @property
     def v(self):
         """Internal velocities (a view)."""
-        return self.rec[: self.n, L.V]
+        return self.rec[: self.n, layout.V]
 
     @property
     def ncoll(self):
-        return int(self.es[L.E_NCOLL])
+        return int(self.es[layout.E_NCOLL])
 
     def tau(self):
         return 2.0 * self.ncoll / self.n
 
     def ln_temperature(self, sumv2=None):
-        s = self.ef[L.E_SUMV2] if sumv2 is None else sumv2
+        s = self.ef[layout.E_SUMV2] if sumv2 is None else sumv2
         if s <= 0:
             return -np.inf
         return math.log(s / self.n) - 2.0 * self.k * LN2
 
     def _absolute(self, t_int=None):
         """Internal time since the start: origin plus the relative clock ``t_int``."""
-        t = self.ef[L.E_T_NOW] if t_int is None else t_int
-        return self.ef[L.E_ORIGIN_HI] + (self.ef[L.E_ORIGIN_LO] + t)
+        t = self.ef[layout.E_T_NOW] if t_int is None else t_int
+        return self.ef[layout.E_ORIGIN_HI] + (self.ef[layout.E_ORIGIN_LO] + t)
 
     def physical_time(self, t_int=None):
         """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
@@ -114,9 +114,9 @@ class KernelState:
 
     def reschedule(self):
         """Schedule every slot's next event from now and rebuild the queue."""
-        t = self.ef[L.E_T_NOW]
-        E.schedule_all(t, self.rec, self.xref, self.cold, self.pf, self.pk)
-        Q.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
+        t = self.ef[layout.E_T_NOW]
+        engine.schedule_all(t, self.rec, self.xref, self.cold, self.pf, self.pk)
+        queue.rebuild(t, self.rec, self.rows, self.spill, self.qs, self.qf)
 
     def advance(self, n_target, budget):
         """Run the kernel (see :func:`impl.engine.advance`); return its status code.
@@ -124,26 +124,26 @@ class KernelState:
         The sparse cold record is grown here whenever the kernel asks for it.
         """
         while True:
-            before = int(self.es[L.E_NCOLL] + self.es[L.E_NWALL])
-            status = E.advance(
+            before = int(self.es[layout.E_NCOLL] + self.es[layout.E_NWALL])
+            status = engine.advance(
                 self.rec, self.tcoll, self.xref, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es,
                 self.pf, self.pk, n_target, budget,
             )
-            if status != L.ST_COLD_FULL:
+            if status != layout.ST_COLD_FULL:
                 return status
-            self.cold = L.grow_cold(self.cold, self.n)
-            budget -= int(self.es[L.E_NCOLL] + self.es[L.E_NWALL]) - before
+            self.cold = layout.grow_cold(self.cold, self.n)
+            budget -= int(self.es[layout.E_NCOLL] + self.es[layout.E_NWALL]) - before
             if budget <= 0:
-                return L.ST_BUDGET
+                return layout.ST_BUDGET
 
     def close_epoch(self, finite=True):
         """Check the energy ledger of the epoch since the last renormalisation
         (not for a state that is or started non-finite); return the exact sum of v^2."""
         if not self.finite_start or not finite:
-            return self.ef[L.E_SUMV2]
+            return self.ef[layout.E_SUMV2]
         exact = sum_squares(self.v)
-        inc = self.ef[L.E_SUMV2]
-        loss = self.ef[L.E_LOSS]
+        inc = self.ef[layout.E_SUMV2]
+        loss = self.ef[layout.E_LOSS]
         if self.epoch_start > 0:
             err = abs(self.epoch_start - exact - loss) / self.epoch_start
             self.ledger_epoch_max = max(self.ledger_epoch_max, err)
@@ -151,8 +151,8 @@ class KernelState:
             self.energy_drift_max = max(self.energy_drift_max, abs(inc - exact) / exact)
         scale = -2 * (self.k - self.k0)
         self.lost_fraction += math.ldexp(loss / self.sumv2_0, scale) if self.sumv2_0 > 0 else 0.0
-        self.ef[L.E_SUMV2] = exact
-        self.ef[L.E_LOSS] = 0.0
+        self.ef[layout.E_SUMV2] = exact
+        self.ef[layout.E_LOSS] = 0.0
         return exact
 
     def momentum_drift(self):
@@ -171,14 +171,14 @@ class KernelState:
             # momentum is conserved, so its round-off drift would be scaled up
             # by every renormalisation while the thermal speeds are not: remove it
             self.momentum_drift()
-            E.shift_velocities(float(np.mean(self.v)), self.ef[L.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
+            engine.shift_velocities(float(np.mean(self.v)), self.ef[layout.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
             exact = sum_squares(self.v)
-            self.ef[L.E_SUMV2] = exact
+            self.ef[layout.E_SUMV2] = exact
         k = int(round(-0.5 * math.log2(exact / self.n)))
-        E.renormalise(k, self.rec, self.tcoll, self.cold, self.qf, self.ef, self.es)
+        engine.renormalise(k, self.rec, self.tcoll, self.cold, self.qf, self.ef, self.es)
         if self.ring:
             self.reschedule()
-        self.epoch_start = self.ef[L.E_SUMV2]
+        self.epoch_start = self.ef[layout.E_SUMV2]
         self.renormalisations += 1
         return True
 
@@ -192,8 +192,8 @@ class KernelState:
     # -- positions -------------------------------------------------------
     def gaps(self):
         """Every slot's gap now (see :func:`observations.gaps`)."""
-        return O.gaps(self.ef[L.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
+        return observations.gaps(self.ef[layout.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
 
     def unwrapped_positions(self, h):
         """Positions in index order from the gaps ``h`` (see :func:`observations.unwrapped_positions`)."""
-        return O.unwrapped_positions(h, self.n, self.p.length, self.ring, self.x_cm)
+        return observations.unwrapped_positions(h, self.n, self.p.length, self.ring, self.x_cm)

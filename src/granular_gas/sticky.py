@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 
 from .provenance import __version__
-from .impl import sticky as S
+from .impl import sticky as kernels
 
 
 def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary="periodic", x0=None, v0=None, v_max=1.0):
@@ -72,17 +72,17 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
     ht = np.empty(cap)
     hk = np.empty(cap, dtype=np.int64)
     hv = np.empty(cap, dtype=np.int64)
-    sf = np.zeros(S.S_NFLOAT)
-    si = np.zeros(S.S_NINT, dtype=np.int64)
-    si[S.S_CLUSTERS] = n
+    sf = np.zeros(kernels.S_NFLOAT)
+    si = np.zeros(kernels.S_NINT, dtype=np.int64)
+    si[kernels.S_CLUSTERS] = n
     if n > 1:
-        S.schedule_all(m, v, tl, h, nxt, ver, ht, hk, hv, sf, si)
+        kernels.schedule_all(m, v, tl, h, nxt, ver, ht, hk, hv, sf, si)
 
     rows = []
     for t_rec in list(record_t) + [t_end]:
-        S.advance(m, v, tl, h, nxt, prv, ver, ht, hk, hv, sf, si, t_rec)
-        mass, mom, e, a = S.moments(m, v)
-        rows.append((e / n, int(si[S.S_CLUSTERS]), mass, mom, a))
+        kernels.advance(m, v, tl, h, nxt, prv, ver, ht, hk, hv, sf, si, t_rec)
+        mass, mom, e, a = kernels.moments(m, v)
+        rows.append((e / n, int(si[kernels.S_CLUSTERS]), mass, mom, a))
     final = rows.pop()
 
     def var(data, long_name, dtype=float):
@@ -104,7 +104,7 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
         "source": f"granular-gas {__version__}",
         "n": n, "length": float(length), "seed": int(seed), "t_end": float(t_end), "v_max": float(v_max),
         "boundary": boundary, "com_velocity_removed": com,
-        "merges": int(si[S.S_MERGES]), "final_clusters": final[1], "final_T": final[0], "final_t": float(sf[S.S_T]),
+        "merges": int(si[kernels.S_MERGES]), "final_clusters": final[1], "final_T": final[0], "final_t": float(sf[kernels.S_T]),
         "reference": "Ben-Naim, Krapivsky, Leyvraz & Redner, PRL 83, 4069 (1999): T ~ t^(-2/3)",
     })
     return ds
