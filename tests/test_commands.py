@@ -62,6 +62,7 @@ CHECKS = [
     (r"^(\.venv/bin/)?snakemake --unlock$", "run"),
     (r"^(\.venv/bin/)?snakemake --cores all results/runs/\.\.\.nc$", "placeholder"),
     (r"^(\.venv/bin/)?snakemake( .*)?$", "plan"),
+    (r"^SNAKEMAKE_OUTPUT_CACHE=\S+ snakemake( .*)?$", "plan"),
     (r"^granular-gas \S+ --help$", "run"),
     (r"^granular-gas simulate .* --out run\.nc$", "run"),
     (r"^python -m pytest( .*)?$", "collect"),
@@ -101,7 +102,9 @@ def test_the_commands_run_elsewhere_are_run_by_their_tests():
 
 def plan_key(cmd):
     """The options that decide a plan: --cores and -n do not."""
-    words = shlex.split(cmd)[1:]
+    words = shlex.split(cmd)
+    env = [w for w in words[: next(i for i, w in enumerate(words) if "=" not in w)]]
+    words = words[len(env) + 1:]
     kept, skip = [], False
     for w in words:
         if skip:
@@ -110,7 +113,7 @@ def plan_key(cmd):
             skip = True
         elif w != "-n":
             kept.append(w)
-    return " ".join(["snakemake", *kept])
+    return " ".join([*env, "snakemake", *kept])
 
 
 def runs_here():

@@ -23,6 +23,10 @@ rule warm_up:
 
 
 rule simulate:
+    # between workflows: with `--cache` and SNAKEMAKE_OUTPUT_CACHE set, a run file is
+    # fetched from that folder when its key matches (the run's parameters, the
+    # engine's digest and the warm-up's), so a second clone simulates nothing
+    cache: "omit-software"
     input:
         # ancient: the flag's age must not rerun finished simulations
         warm=ancient(rules.warm_up.output.flag),
