@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 import granular_gas.config as gc
+import granular_gas.plan as gp
 import granular_gas.workflow as gw
 from conftest import ROOT
 
@@ -86,7 +87,7 @@ def test_a_bad_value_is_refused_with_its_key(quick, what, change, words):
 
 def test_a_user_ensemble_named_like_a_derived_one_is_refused(quick):
     # it would have been replaced by the derived ensemble without a word
-    (scene, model, value, name), *_ = [v for v in gc.regularization_variants(quick) if v[3] != v[0]]
+    (scene, model, value, name), *_ = [v for v in gp.regularization_variants(quick) if v[3] != v[0]]
     text = refused(quick, lambda c: c["ensembles"].__setitem__(name, {**c["ensembles"][scene], "n": [777]}))
     assert f"ensembles.{name} has the name of an ensemble the workflow derives" in text, text
 
@@ -112,14 +113,14 @@ def test_expand_fills_the_schema_defaults(quick):
 def test_derived_ensembles_share_the_scene_s_seed_stream(quick):
     out = gc.expand(quick)
     study = quick["regularization_study"]
-    variants = gc.regularization_variants(out)
+    variants = gp.regularization_variants(out)
     assert len(variants) == len(study["scenes"]) * (len(study["tc"]) + len(study["cutoff"]))
     for scene, model, value, name in variants:
         ens = out["ensembles"][name]
         if name == scene:  # the scene's own setting: its runs are reused
             assert out["ensembles"][scene]["regularization"] == model
             continue
-        assert ens["regularization"] == model and ens[gc.REGULARIZATION_KEY[model]] == value
+        assert ens["regularization"] == model and ens[gp.REGULARIZATION_KEY[model]] == value
         assert ens["seed_stream"] == out["ensembles"][scene]["seed_stream"] == scene
         assert ens["min_seeds"] == study["seeds"] and ens["n"] == out["ensembles"][scene]["n"]
         # paired: run k of the variant starts from the state of run k of the scene
@@ -131,11 +132,11 @@ def test_the_checks_preset_adds_its_late_variants_at_their_alpha():
     base, checks = gc.expand(load()), gc.expand(load("checks"))
     added = sorted(set(checks["ensembles"]) - set(base["ensembles"]))
     spec = yaml.safe_load((ROOT / "workflow/presets/checks.yaml").read_text())["beyond"]["late"]["variants"]
-    assert added == sorted(gc.derived_name("late", v["regularization"], v["value"]) for v in spec)
+    assert added == sorted(gp.derived_name("late", v["regularization"], v["value"]) for v in spec)
     for v in spec:
-        assert checks["ensembles"][gc.derived_name("late", v["regularization"], v["value"])]["alpha"] == [float(a) for a in v["alpha"]]
+        assert checks["ensembles"][gp.derived_name("late", v["regularization"], v["value"])]["alpha"] == [float(a) for a in v["alpha"]]
     # the late variants listed after the scene's own ensemble
-    assert [name for _, _, name in gc.late_variants(checks)] == ["late", *added]
+    assert [name for _, _, name in gp.late_variants(checks)] == ["late", *added]
 
 
 def test_an_absolute_outdir_is_allowed(quick, tmp_path):
@@ -162,7 +163,7 @@ def test_what_the_rules_pass_on(quick, tmp_path):
     # figure 6's run is one of its ensemble's runs
     c = out["figures"]["clusters"]
     ens = out["ensembles"][c["ensemble"]]
-    assert gc.figure_seed(out) in {gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], s)["seed"] for s in gw.seeds_for(ens, ens["n"][0])}
+    assert gp.figure_seed(out) in {gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], s)["seed"] for s in gw.seeds_for(ens, ens["n"][0])}
     # the sticky gas: one point per n of the late ensemble, as many seeds, its own stream
     late = out["ensembles"][out["beyond"]["late"]["ensemble"]]
     sticky = gc.late_sticky_options(out)
@@ -170,8 +171,8 @@ def test_what_the_rules_pass_on(quick, tmp_path):
     assert all(len(p["seeds"]) == len(gw.seeds_for(late, p["n"])) for p in sticky["points"])
     assert sticky["record_points"] == out["beyond"]["late"]["sticky_points"]  # the schema's default unless set
     # each scene's own regularisation is the paired comparison's reference
-    for scene, (model, value) in gc.regularization_references(out).items():
-        assert out["ensembles"][scene]["regularization"] == model and out["ensembles"][scene][gc.REGULARIZATION_KEY[model]] == value
+    for scene, (model, value) in gp.regularization_references(out).items():
+        assert out["ensembles"][scene]["regularization"] == model and out["ensembles"][scene][gp.REGULARIZATION_KEY[model]] == value
     # a run whose log exists but whose file is gone is named; one never built is not
     built, never = [gw.run_path(out["outdir"], "haff", 300, a, 0) for a in (0.8, 0.9)]
     log = pathlib.Path(gw.run_log_path(out["outdir"], "haff", 300, 0.8, 0))

@@ -84,7 +84,7 @@ def test_the_run_layer_does_not_import_the_package_root():
 LAYERS = [
     ("workflow front ends", ("granular_gas.cli", "granular_gas.config")),
     ("studies and the report", ("granular_gas.studies", "granular_gas.report")),
-    ("analysis, plots, ensembles of runs", ("granular_gas.analysis", "granular_gas.plots", "granular_gas.workflow")),
+    ("analysis, plots, ensembles of runs, the workflow's plan", ("granular_gas.analysis", "granular_gas.plots", "granular_gas.workflow", "granular_gas.plan")),
     ("run layer", ("granular_gas",)),
     ("engine and constants", ("granular_gas.impl", "granular_gas.theory")),
 ]

@@ -18,6 +18,7 @@ import pathlib
 import re
 
 from . import workflow as gw
+from .plan import REGULARIZATION_KEY, derived_name, is_own_setting
 from .params import ParameterError, RunParameters
 
 SCHEMA_PATH = pathlib.Path(__file__).with_name("config.schema.yaml")
@@ -104,13 +105,6 @@ def validate(config):
 
 
 # -- ensembles derived from a scene ---------------------------------------------
-REGULARIZATION_KEY = {"tc": "t_c", "cutoff": "delta"}
-
-
-def derived_name(scene, model, value):
-    return f"{scene}-{model}-{gw.fmt(value)}"
-
-
 def _derive(config, scene, model, value, seeds=None):
     """(name, ensemble) of ``scene`` with regularisation ``model`` at ``value``.
 
@@ -122,41 +116,13 @@ def _derive(config, scene, model, value, seeds=None):
         raise ConfigError(f"config: {scene!r} is not an ensemble")
     base = config["ensembles"][scene]
     key = REGULARIZATION_KEY[model]
-    if base.get("regularization") == model and float(base.get(key)) == float(value):
+    if is_own_setting(base, model, value):
         return scene, None
     derived = {k: v for k, v in base.items() if k not in ("t_c", "delta", "description")}
     derived.update({"regularization": model, key: float(value), "description": f"{scene} with {key} = {value:g}"})
     if seeds is not None:
         derived.update({"min_seeds": seeds, "grains_per_point": 1})
     return derived_name(scene, model, value), derived
-
-
-def regularization_variants(config):
-    """[(scene, model, value, ensemble name)] of the regularisation study."""
-    study = config.get("regularization_study")
-    if not study:
-        return []
-    return [
-        (scene, model, float(value), _derive(config, scene, model, value, study["seeds"])[0])
-        for scene in study["scenes"]
-        for model in ("tc", "cutoff")
-        for value in study[model]
-    ]
-
-
-def late_variants(config):
-    """[(regularization, value, ensemble name)] of the late-time scene: its own
-    ensemble first (value NaN without regularisation), then each variant."""
-    spec = config.get("beyond", {}).get("late")
-    if not spec:
-        return []
-    ens = config["ensembles"][spec["ensemble"]]
-    model = ens.get("regularization", "none")
-    own = ens.get(REGULARIZATION_KEY.get(model, ""))
-    out = [(model, float(own) if own is not None else float("nan"), spec["ensemble"])]
-    for v in spec.get("variants", []):
-        out.append((v["regularization"], float(v["value"]), derived_name(spec["ensemble"], v["regularization"], v["value"])))
-    return out
 
 
 def _derived_ensembles(config):
@@ -348,13 +314,6 @@ def expand(config):
 
 
 # -- what the rules pass on, from the expanded config -------------------------------
-def figure_seed(config):
-    """The random seed of figure 6's run (the config names it by its index among the ensemble's seeds)."""
-    c = config["figures"]["clusters"]
-    ens = config["ensembles"][c["ensemble"]]
-    return gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], c["seed"])["seed"]
-
-
 def late_sticky_options(config):
     """The sticky gas at the late ensemble's n, L, seed count and end time (its own seed stream)."""
     spec = config["beyond"]["late"]
@@ -365,17 +324,6 @@ def late_sticky_options(config):
         points.append(dict(n=int(n), length=float(ens["length_per_grain"]) * n, seeds=seeds, omega0=gw.omega0(ens, n),
                            collision_times=float(ens["collision_times"])))
     return dict(points=points, record_points=int(spec["sticky_points"]))
-
-
-def regularization_references(config):
-    """{scene: [model, value]}: each scene's own regularisation, the reference of the paired comparison."""
-    out = {}
-    for scene in config.get("regularization_study", {}).get("scenes", {}):
-        ens = config["ensembles"][scene]
-        model = ens["regularization"]
-        if model in REGULARIZATION_KEY:
-            out[scene] = [model, float(ens[REGULARIZATION_KEY[model]])]
-    return out
 
 
 def deleted_runs(config):

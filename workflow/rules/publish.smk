@@ -59,7 +59,7 @@ rule readme_block:
 rule timings:
     # machine-dependent, so kept out of the published block
     input:
-        all_runs(),
+        gp.all_runs(CFG, OUT),
     output:
         f"{OUT}/timings.json",
     log:

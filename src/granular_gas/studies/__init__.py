@@ -13,8 +13,22 @@ Every study module has the same parts, each a plain function:
 ``plot(tables, outputs, style)``
     Its figures, from its tables only.
 
-Engine steps (``stiff.run_group``, ``numerics.compute``) run simulations and
-carry the engine's digest as well.
+and it declares what the workflow's compute rule reads and passes (made into
+rules by :func:`compute_rule`; absent parts are empty):
+
+``rule_inputs(cfg, out) -> {name: [paths]}``
+    The files its ``load`` opens, from the expanded config and the output folder.
+``rule_load(cfg, out) -> dict``
+    Further arguments of ``load`` (e.g. which run files make up each point).
+``rule_options(cfg) -> dict``
+    The arguments of ``compute``: exactly the config values it uses.
+``ENGINE_STEP``
+    True if compute runs its own simulations (calibration, resolution,
+    numerics): the rule then carries the engine's digest, waits for the
+    compiled kernels, and may run on a cluster node.
+
+Engine steps besides these (``stiff.run_group``, ``late.run_sticky``) are
+rules of their own.
 """
 
 from __future__ import annotations
@@ -76,6 +90,9 @@ FIGURES = {
     "cost": {"error_vs_cost": ("error_vs_cost", "error_vs_cpu.rst", "Accuracy")},
 }
 
+# a study's declarations for the workflow: their effect is all in a rule's
+# inputs and params, so they belong to no step's digest
+DECLARATIONS = frozenset({"rule_inputs", "rule_load", "rule_options", "ENGINE_STEP"})
 # the top-level functions of a study that belong to one step only; all else is shared by every step
 STEP_FUNCTIONS = {"summarise": "summarise", "render": "render", "plot": "plot"}
 # package sources that each step depends on besides its study module and what
@@ -87,6 +104,11 @@ STEP_SOURCES = {
     "render": ("theory.py", "report.py"),
     "plot": ("plots/__init__.py", "plots/style.py", "theory.py"),
 }
+# run by every import of a study or of the package, yet computing nothing a
+# step writes: the package's root (its version, the engine's front door: the
+# engine digest covers it) and this file (the studies' registry of file names,
+# which the rules' outputs name anyway, and the digest code)
+PACKAGE_INITS = ("__init__.py", "studies/__init__.py")
 ENGINE_SOURCES = tuple(pattern.removesuffix("*.py") for pattern in ENGINE_FILES)  # path prefixes
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -137,7 +159,7 @@ def _imports(relative, text):
         found += _module_files(base)
         for alias in node.names:  # ``from .a import b``: b may be a module a/b.py
             found += _module_files(base + [alias.name])
-    return [f for f in dict.fromkeys(found) if f != "__init__.py"]
+    return [f for f in dict.fromkeys(found) if f not in PACKAGE_INITS]
 
 
 def _closure(relative, text):
@@ -164,12 +186,22 @@ def _study_source(name, step):
     lines = io.StringIO(text).readlines()
     parts = []
     for node in ast.parse(text).body:
+        if _declared(node):
+            continue
         if isinstance(node, ast.FunctionDef) and node.name in others:
             continue
         if step != "compute" and isinstance(node, ast.FunctionDef) and node.name in ("load", "compute"):
             continue
         parts.append(_segment(lines, node))
     return "\n".join(parts)
+
+
+def _declared(node):
+    """Whether a top-level statement of a study defines one of its :data:`DECLARATIONS`."""
+    if isinstance(node, ast.FunctionDef):
+        return node.name in DECLARATIONS
+    targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+    return bool(targets) and all(isinstance(t, ast.Name) and t.id in DECLARATIONS for t in targets)
 
 
 def _used_imports(source):
@@ -216,3 +248,27 @@ def digest(name, step):
             content = (ROOT / path).read_bytes()
         h.update(path.encode() + b"\0" + content + b"\0")
     return h.hexdigest()[:16]
+
+
+def compute_rule(name, cfg, out):
+    """The compute rule of study ``name`` from its declarations: ``{"input": {name: [paths]},
+    "params": {...}, "engine": bool}`` (``cfg`` the expanded config, ``out`` the output folder).
+
+    ``params`` holds the step, the study, its ``load`` and ``options`` (each only
+    when not empty), the engine's digest for an engine step, and the digest of
+    the study's compute sources; Snakemake reruns the rule when any of them changes.
+    """
+    from ..workflow import engine_digest
+
+    mod = module(name)
+    engine = bool(getattr(mod, "ENGINE_STEP", False))
+    params = {"step": "compute", "study": name}
+    for key, declared in (("load", getattr(mod, "rule_load", None)), ("options", getattr(mod, "rule_options", None))):
+        value = (declared(cfg, out) if key == "load" else declared(cfg)) if declared else {}
+        if value:
+            params[key] = value
+    if engine:
+        params["engine"] = engine_digest()
+    params["code"] = digest(name, "compute")
+    inputs = mod.rule_inputs(cfg, out) if hasattr(mod, "rule_inputs") else {}
+    return {"input": inputs, "params": params, "engine": engine}

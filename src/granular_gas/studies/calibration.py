@@ -92,3 +92,12 @@ def plot(tables, outputs, style):
     from ..plots.calibration import calibration
 
     calibration(tables["calibration"], ACCEPTED, outputs["error_calibration"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+ENGINE_STEP = True
+
+
+def rule_options(cfg):
+    fit = cfg["haff_fit"]
+    return dict(**cfg["calibration"], depth=fit["depth"], collapse_margin=fit["collapse_margin"], min_points=fit["min_points"])

@@ -57,3 +57,16 @@ def plot(tables, outputs, style):
 
     onsets = {float(a): g["collapse_tau"].tolist() for a, g in tables["onsets"].groupby("alpha")}
     chaos(tables["rates"], tables["prediction"], onsets, outputs["molecular_chaos"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs, series_groups
+
+    return {"series": series_groups(cfg, out, cfg["beyond"]["chaos"])[0], "runs": ensemble_runs(cfg, out, cfg["beyond"]["chaos"])}
+
+
+def rule_load(cfg, out):
+    from ..plan import series_groups
+
+    return dict(groups=series_groups(cfg, out, cfg["beyond"]["chaos"])[1])

@@ -74,3 +74,17 @@ def plot(tables, outputs, style):
     note = regularization_note(run["regularization"], run["t_c"], run["delta"], run["regularized_fraction"])
     note += past_collapse_note(tables["runs"][tables["runs"]["seed"] == seed])
     clusters(snap, shown, run, outputs["fig6"], note, style=style)
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs
+
+    return {"runs": ensemble_runs(cfg, out, cfg["figures"]["clusters"]["ensemble"])}
+
+
+def rule_options(cfg):
+    from ..plan import figure_seed
+
+    c = cfg["figures"]["clusters"]
+    return dict(gap_fraction=c["gap_fraction"], min_grains=c["min_grains"], seed=figure_seed(cfg))

@@ -60,3 +60,16 @@ def plot(tables, outputs, style):
     from ..plots.cost import error_vs_cost
 
     error_vs_cost(tables["gamma"], outputs["error_vs_cost"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_series
+
+    return {f"series_{start}": ensemble_series(cfg, out, name) for start, name in cfg["error_vs_cpu"]["ensembles"].items()}
+
+
+def rule_options(cfg):
+    e, fit = cfg["error_vs_cpu"], cfg["haff_fit"]
+    return dict(ladder=e["seeds"], targets=e["targets"], depth=fit["depth"], collapse_margin=fit["collapse_margin"],
+                min_points=fit["min_points"])

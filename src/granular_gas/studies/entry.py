@@ -40,6 +40,27 @@ log = logging.getLogger("granular_gas")
 SERIAL = threading.RLock()
 
 
+def run_jobs_in_threads(workflow):
+    """Make the Snakemake ``workflow`` (a Snakefile's ``workflow`` object) run its
+    ``run:`` jobs in threads of its own process; returns whether it could.
+
+    The workflow's profile says ``force-use-threads`` for the command a user
+    types, and Snakemake passes ``--force-use-threads`` to the process of a
+    single cluster job, but not to the process that runs a cluster *group*
+    job (the profile's 20 simulations per SLURM job), which reads no profile
+    either: without this it starts a Snakemake per member.  Snakemake (9.x)
+    offers no public setting for that process, so this sets its execution
+    settings' ``use_threads`` (a field of ``snakemake.settings.types.ExecutionSettings``;
+    tests/test_plan.py checks the field is still there).  Where it is not,
+    jobs run in processes: correct, only slower.
+    """
+    settings = getattr(workflow, "execution_settings", None)
+    if settings is None or not hasattr(settings, "use_threads"):
+        return False
+    settings.use_threads = True
+    return True
+
+
 def install_stop_on_interrupt():
     """Make Ctrl-C (SIGINT) also stop the jobs running in this process's threads.
 

@@ -175,3 +175,18 @@ def plot(tables, outputs, style):
     temperature(tables["curves"], tables["onsets"], tables["fits"], outputs["fig3"], log=True, style=style)
     haff_fit(tables["fits"], tables["k_old"], outputs["fig4"], style=style)
     k_alpha_vs_n(tables["fits"], tables["k_growth"], tables["k_old"], outputs["fig5"], style=style)
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_series
+
+    fig = cfg["figures"]["temperature"]
+    return {"series": ensemble_series(cfg, out, cfg["haff_fit"]["ensemble"]),
+            "figure_series": ensemble_series(cfg, out, fig["ensemble"], fig["n"])}
+
+
+def rule_options(cfg):
+    fit = cfg["haff_fit"]
+    return dict(depth=fit["depth"], collapse_margin=fit["collapse_margin"], min_points=fit["min_points"],
+                figure_n=cfg["figures"]["temperature"]["n"])

@@ -58,3 +58,15 @@ def plot(tables, outputs, style):
     from ..plots.physics import k_windows
 
     k_windows(tables["k"], outputs["k_windows"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_series
+
+    return {name: ensemble_series(cfg, out, name) for name in cfg["beyond"]["k_windows"]["ensembles"]}
+
+
+def rule_options(cfg):
+    fit = cfg["haff_fit"]
+    return dict(windows=cfg["beyond"]["k_windows"]["windows"], collapse_margin=fit["collapse_margin"], min_points=fit["min_points"])

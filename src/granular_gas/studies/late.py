@@ -249,3 +249,23 @@ def plot(tables, outputs, style):
     from ..plots.late import late_regime
 
     late_regime(tables["exponents"], tables["curves"], tables["clusters"], tables["profile"], outputs["late_regime"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs, late_variants, table_path
+
+    return {"runs": [p for _, _, name in late_variants(cfg) for p in ensemble_runs(cfg, out, name)],
+            "sticky": [table_path(out, "late_sticky_runs")]}
+
+
+def rule_load(cfg, out):
+    from ..plan import late_variants, series_groups
+
+    return dict(groups=[(model, value, series_groups(cfg, out, name)[1]) for model, value, name in late_variants(cfg)])
+
+
+def rule_options(cfg):
+    spec = cfg["beyond"]["late"]
+    return dict(decades=spec["decades"], min_haff_times=spec["min_haff_times"], gap_fraction=spec["gap_fraction"],
+                profile_grains=spec["profile_grains"])

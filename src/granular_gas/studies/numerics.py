@@ -62,3 +62,11 @@ def plot(tables, outputs, style):
     from ..plots.accuracy import numerics
 
     numerics(tables["error"], outputs["numerics_error"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+ENGINE_STEP = True
+
+
+def rule_options(cfg):
+    return dict(ledger=cfg["numerics"]["ledger"], elastic=cfg["numerics"]["elastic"])

@@ -112,3 +112,16 @@ def plot(tables, outputs, style):
     sizes = tables["sizes"]
     by_scene = {scene: g for scene, g in sizes.groupby("scene")} if len(sizes) else {}
     regularization(tables["convergence"], tables["curves"], by_scene, outputs["regularization_convergence"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs, regularization_variants
+
+    return {f"{scene}/{model}/{value}": ensemble_runs(cfg, out, name) for scene, model, value, name in regularization_variants(cfg)}
+
+
+def rule_options(cfg):
+    from ..plan import regularization_references
+
+    return dict(scenes=cfg["regularization_study"]["scenes"], references=regularization_references(cfg))

@@ -83,3 +83,11 @@ def plot(tables, outputs, style):
     from ..plots.resolution import resolution
 
     resolution(tables["resolution"], outputs["resolution"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+ENGINE_STEP = True
+
+
+def rule_options(cfg):
+    return cfg["resolution"]

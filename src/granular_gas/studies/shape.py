@@ -62,3 +62,16 @@ def plot(tables, outputs, style):
     from ..plots.physics import velocity_shape
 
     velocity_shape(tables["shape"], tables["distributions"], DEPTH, outputs["velocity_shape"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs
+
+    return {"runs": ensemble_runs(cfg, out, cfg["beyond"]["shape"])}
+
+
+def rule_load(cfg, out):
+    from ..plan import series_groups
+
+    return dict(groups=series_groups(cfg, out, cfg["beyond"]["shape"])[1])

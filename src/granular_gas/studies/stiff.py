@@ -67,3 +67,10 @@ def plot(tables, outputs, style):
     from ..plots.accuracy import stiff_matrix
 
     stiff_matrix(tables["cases"], outputs["stiff_cases"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import stiff_group_tables
+
+    return {"groups": stiff_group_tables(cfg, out)}

@@ -64,3 +64,9 @@ def plot(tables, outputs, style):
     note += past_collapse_note(runs)
     velocity_distributions(tables["distributions"], r, outputs["fig7"], note, style=style)
 
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs
+
+    return {"runs": ensemble_runs(cfg, out, cfg["figures"]["velocity"]["ensemble"])}
