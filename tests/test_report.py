@@ -33,7 +33,7 @@ def _configs():
     return {"default": default, "quick": _merged(default, quick)}
 
 
-def _render(path, config):
+def _render(text, config):
     """A caption as Snakemake's report renders it: Jinja with ``snakemake.config``, then docutils."""
     import jinja2
     from docutils.core import publish_parts
@@ -43,20 +43,61 @@ def _render(path, config):
 
     smk = Snakemake()
     smk.config = config
-    text = jinja2.Template(path.read_text()).render(snakemake=smk)
+    text = jinja2.Template(text).render(snakemake=smk)
     # Snakemake's own call (publish_parts with docutils' default settings); no stderr noise here
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PendingDeprecationWarning)  # writer_name, as Snakemake calls it
         return publish_parts(text, writer_name="html", settings_overrides={"warning_stream": False})["body"]
 
 
-def test_every_caption_renders_without_a_docutils_message():
-    configs = _configs()
-    captions = sorted(REPORT.glob("*.rst"))
-    assert len(captions) >= len(studies.FIGURES)
-    bad = [f"{path.name} ({preset} config):\n{body}" for path in captions for preset, config in configs.items()
-           if SYSTEM_MESSAGE.search(body := _render(path, config))]
+def test_every_caption_renders_without_a_docutils_message(tmp_path):
+    from granular_gas.config import expand
+
+    bad = []
+    for preset, config in _configs().items():
+        # the figures' captions as the workflow writes them from the studies' CAPTIONS ...
+        files = studies.write_captions(expand(config), tmp_path / preset)
+        assert sorted(files) == sorted(caption for figures in studies.FIGURES.values() for _, caption, _ in figures.values())
+        # ... and the report's own pages, Jinja templates of Snakemake's config
+        for path in [pathlib.Path(p) for p in files.values()] + sorted(REPORT.glob("*.rst")):
+            if SYSTEM_MESSAGE.search(body := _render(path.read_text(), config)):
+                bad.append(f"{path.name} ({preset} config):\n{body}")
     assert not bad, "\n\n".join(bad)
+
+
+def test_each_figure_has_its_caption_beside_its_plot_and_its_words_filled_in():
+    from granular_gas.config import expand
+
+    config = expand(_configs()["quick"])
+    for name, figures in studies.FIGURES.items():
+        texts = studies.captions(name, config)
+        assert set(texts) == set(figures), name
+        for key, text in texts.items():
+            assert "{" not in text and "}" not in text, (name, key, text)  # every field filled in (and no Jinja)
+    assert f"``{config['figures']['clusters']['ensemble']}``" in studies.captions("clusters", config)["fig6"]
+    assert f"at least {config['figures']['clusters']['min_grains']} " in studies.captions("clusters", config)["fig6"]
+
+
+def test_the_caption_files_are_rewritten_only_when_their_words_change(tmp_path):
+    import os
+
+    from granular_gas.config import expand
+
+    config = expand(_configs()["quick"])
+    files = studies.write_captions(config, tmp_path)
+    path = files["fig6.rst"]
+    os.utime(path, ns=(0, 0))
+    studies.write_captions(config, tmp_path)
+    assert os.stat(path).st_mtime_ns == 0
+    config["figures"]["clusters"]["min_grains"] += 1
+    studies.write_captions(config, tmp_path)
+    assert f"at least {config['figures']['clusters']['min_grains']} " in pathlib.Path(path).read_text()
+
+
+def test_the_readme_gallery_is_the_studies_gallery():
+    # the gallery's words live beside each study's plot (GALLERY); the README shows them
+    assert studies.gallery() in (ROOT / "README.md").read_text()
+    assert studies.gallery().count("docs/figures/") == 6  # figures 2-7 of the paper
 
 
 def test_readme_gives_the_report_command_of_each_preset():

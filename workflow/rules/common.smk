@@ -23,6 +23,16 @@ run_jobs_in_threads(workflow)
 install_stop_on_interrupt()
 
 OUT = CFG["outdir"]
+# Snakemake deletes the outputs of a failed job, and every output lies under
+# OUT: it must not be where the project keeps its own files
+_outdir_problem = gw.outdir_problem(OUT)
+if _outdir_problem:
+    raise WorkflowError(
+        f"config: {_outdir_problem}; the workflow writes its outputs there and Snakemake deletes those of a "
+        "failed job: choose a folder of its own (default results, e.g. results/NAME)"
+    )
+# the report's figure captions, from the study modules' CAPTIONS and this config
+CAPTION_FILES = gs.write_captions(CFG, f"{OUT}/report/captions")
 ENGINE = gw.engine_digest()
 STYLE = CFG["figures"].get("style", {})
 
@@ -89,7 +99,7 @@ def table_outputs(study):
     out = tables_of(study)
     first = next(iter(out))
     caption = next(iter(gs.FIGURES[study].values()))[1]
-    out[first] = report(out[first], caption=f"../report/{caption}", category="Tables")
+    out[first] = report(out[first], caption=CAPTION_FILES[caption], category="Tables")
     return out
 
 
@@ -101,7 +111,7 @@ def figure_outputs(study):
     """The plot rule's outputs: key_png (in the report) and key_pdf per figure."""
     out = {}
     for key, (stem, caption, category) in gs.FIGURES[study].items():
-        out[f"{key}_png"] = report(f"{OUT}/figures/{stem}.png", caption=f"../report/{caption}", category=category)
+        out[f"{key}_png"] = report(f"{OUT}/figures/{stem}.png", caption=CAPTION_FILES[caption], category=category)
         out[f"{key}_pdf"] = f"{OUT}/figures/{stem}.pdf"
     return out
 

@@ -1,16 +1,6 @@
 # The numbers quoted in the README: each study's summary, their merge, the
 # README block (the studies' renders), and the committed gallery.
 
-# Snakemake deletes the outputs of a failed job, and every output lies under
-# OUT: it must not be where the project keeps its own files
-_outdir_problem = gw.outdir_problem(OUT)
-if _outdir_problem:
-    raise WorkflowError(
-        f"config: {_outdir_problem}; the workflow writes its outputs there and Snakemake deletes those of a "
-        "failed job: choose a folder of its own (default results, e.g. results/NAME)"
-    )
-
-
 rule summarise:
     input:
         unpack(study_tables),

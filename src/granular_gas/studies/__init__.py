@@ -27,6 +27,11 @@ rules by :func:`compute_rule`; absent parts are empty):
     numerics): the rule then carries the engine's digest, waits for the
     compiled kernels, and may run on a cluster node.
 
+Beside ``plot`` it keeps its figures' captions, the one home of their words:
+``CAPTIONS`` (figure key -> the report's caption, a ``str.format`` template
+of the expanded config) and, for the paper's figures, ``GALLERY`` (figure
+key -> the README gallery's two cells).
+
 Engine steps besides these (``stiff.run_group``, ``late.run_sticky``) are
 rules of their own.
 """
@@ -68,7 +73,8 @@ TABLES = {
     "numerics": {"error": "numerics_error"},
     "cost": {"gamma": "gamma_error_vs_cost", "soonest": "soonest"},
 }
-# figure key (the study's plot) -> (file under figures/, caption under workflow/report/, report category)
+# figure key (the study's plot) -> (file under figures/, its caption's file in the report, report category);
+# the caption's words are the study module's CAPTIONS
 FIGURES = {
     "haff": {
         "fig2": ("fig2_temperature", "fig2.rst", "Figures"),
@@ -91,8 +97,9 @@ FIGURES = {
 }
 
 # a study's declarations for the workflow: their effect is all in a rule's
-# inputs and params, so they belong to no step's digest
-DECLARATIONS = frozenset({"rule_inputs", "rule_load", "rule_options", "ENGINE_STEP"})
+# inputs and params
+# (and its captions, which draw nothing), so they belong to no step's digest
+DECLARATIONS = frozenset({"rule_inputs", "rule_load", "rule_options", "ENGINE_STEP", "CAPTIONS", "GALLERY"})
 # the top-level functions of a study that belong to one step only; all else is shared by every step
 STEP_FUNCTIONS = {"summarise": "summarise", "render": "render", "plot": "plot"}
 # package sources that each step depends on besides its study module and what
@@ -272,3 +279,37 @@ def compute_rule(name, cfg, out):
     params["code"] = digest(name, "compute")
     inputs = mod.rule_inputs(cfg, out) if hasattr(mod, "rule_inputs") else {}
     return {"input": inputs, "params": params, "engine": engine}
+
+
+def captions(name, cfg):
+    """{figure key: caption} of study ``name``: its module's ``CAPTIONS`` filled in from the expanded config."""
+    return {key: text.format_map(cfg) for key, text in module(name).CAPTIONS.items()}
+
+
+def write_captions(cfg, folder):
+    """Each figure's caption as the file Snakemake's report reads (``folder``/<FIGURES' caption file>),
+    rewritten only where its text changed; returns {caption file: absolute path}."""
+    import os
+
+    from ..atomic import write_text
+
+    paths = {}
+    for name in STUDIES:
+        texts = captions(name, cfg)
+        for key, (_, file, _) in FIGURES[name].items():
+            path = os.path.abspath(os.path.join(folder, file))
+            text = texts[key] + "\n"
+            if not os.path.exists(path) or pathlib.Path(path).read_text(encoding="utf-8") != text:
+                os.makedirs(folder, exist_ok=True)
+                write_text(path, text)
+            paths[file] = path
+    return paths
+
+
+def gallery():
+    """The README gallery's table (figures under docs/figures/), from the studies' ``GALLERY``."""
+    rows = ["| | this work | what the paper showed |", "|---|---|---|"]
+    for name in STUDIES:
+        for key, (work, paper) in getattr(module(name), "GALLERY", {}).items():
+            rows.append(f"| ![{key}](docs/figures/{FIGURES[name][key][0]}.png) | {work} | {paper} |")
+    return "\n".join(rows)

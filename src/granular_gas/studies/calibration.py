@@ -88,6 +88,21 @@ def render(s):
             f"(range {lo:.2f}–{hi:.2f}).")
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "error_calibration": (
+        "Error calibration: the whole Haff estimator (fit window, per-seed slopes, the "
+        "pooled variance model, k_alpha and its fit in 1 - alpha^2, the slope against "
+        "log10 n, and the paper's old noise-weighted k for comparison) repeated on "
+        "{calibration[replicates]} independent replicate "
+        "ensembles.  Each point is one reported number: its mean reported standard "
+        "error over the scatter of the number between replicates, with the ratio's own "
+        "sampling error.  A calibrated error sits at 1; the band is the accepted range."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.calibration import calibration
 

@@ -52,6 +52,21 @@ def render(s):
     return "Molecular chaos (cooling rate over 1 − α², ring): " + "; ".join(parts) + "."
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "molecular_chaos": (
+        "The molecular-chaos test on a ring: the measured cooling rate ``-d ln T/d tau`` "
+        "(centred difference of the ensemble mean), the collision average "
+        "``(1 - alpha^2) R`` with ``R = <g^2>/(4T)`` over the collisions (exact energy "
+        "bookkeeping) and the prediction ``(1 - alpha^2) <|g|^3>/(4T <|g|>)`` with g the "
+        "difference of two independent velocities drawn from the distribution measured "
+        "at the same tau.  All three are shown divided by ``1 - alpha^2``.  Vertical "
+        "lines: collapse onsets of the seeds."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import chaos
 

@@ -64,6 +64,30 @@ def render(s):
     return text + "."
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "fig6": (
+        "Figure 6 of the paper: one run of ensemble "
+        "``{figures[clusters][ensemble]}`` at its final tau. "
+        "Top: the gap between every pair of neighbours in units of the mean gap L/n "
+        "(log scale; every gap at its value, kept with relative precision; touching pairs, gap 0, on a marker row below the smallest); bottom: every grain's velocity over sqrt(T).  Shaded and outlined, neighbours in alternating colours: clusters, "
+        "i.e. at least {figures[clusters][min_grains]} "
+        "consecutive grains whose gaps are below "
+        "{figures[clusters][gap_fraction]} L/n.  The paper's "
+        "case collapses, so this scene runs with the TC model; the "
+        "figure title states its t_c and the fraction of collisions it made elastic."
+    ),
+}
+# the README gallery's row of each figure: (this work, what the paper showed)
+GALLERY = {
+    "fig6": (
+        "n = 1000, L = 10⁴, α = 0.9, τ = 2000: gaps and velocities, clusters shaded and outlined, neighbours in alternating colours (TC model, stated on the figure); every gap at its value, touching pairs on a marker row below",
+        "Fig. 6: two clusters and a third forming",
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.figures import clusters
 

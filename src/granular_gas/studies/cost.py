@@ -56,6 +56,22 @@ def render(s):
             + "; ".join(parts) + f". The deviation from the initial kinetic theory, a systematic part no number of seeds removes, reaches {sysp}.")
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "error_vs_cost": (
+        "Relative statistical error of 2 gamma at alpha = 0.9, for the uniform (left) "
+        "and the Gaussian (right) start, against the engine's work: the grain-grain "
+        "collisions of the runs used, for a ladder of n (colours) and numbers of seeds. "
+        "Lines: the calibrated variance model's error; dots: the error estimated from "
+        "the seeds of each point alone; dotted: a line proportional to cost^(-1/2); "
+        "dashed red: the deviation of 2 gamma from kinetic theory (0.9 (1 - alpha^2) "
+        "uniform, 1 - alpha^2 Gaussian), a systematic part that more seeds do not "
+        "remove.  soonest.csv names the cheapest (n, seeds) reaching each target error."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.cost import error_vs_cost
 

@@ -167,6 +167,71 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "fig2": (
+        "Figure 2 of the paper: T/T0 against tau (log tau axis, so that every alpha, "
+        "cooling over about 1/(1 - alpha^2) collisions per grain, gets the same width) for every alpha of "
+        "ensemble ``{figures[temperature][ensemble]}`` at "
+        "n = {figures[temperature][n]} (L = n, walls).  Lines: "
+        "mean over seeds; bands: one standard deviation between seeds; crosses: each "
+        "run's collapse onset (no regularisation is used in this scene).  Lower panel: "
+        "the standard deviation between seeds as a percentage of the mean, since the "
+        "band is thinner than the line on the T axis; where seeds have stopped at a "
+        "collapse, it is taken over those left."
+    ),
+    "fig3": (
+        "Figure 3 of the paper: ln(T/T0) against tau, same runs as figure 2.  Dotted: "
+        "Haff's law with k = 1, ln(T/T0) = -(1 - alpha^2) tau.  Black-edged, in the alpha's colour, "
+        "with a mark at each end: the fitted line over the objective fit window (cooling depth "
+        "{haff_fit[depth]} e-folds, before any collapse); its "
+        "slope is the 2 gamma of figure 4 and of the table haff_fits.csv."
+    ),
+    "fig4": (
+        "Figure 4 of the paper: the fitted cooling rate 2 gamma against alpha^2, one "
+        "colour per n, points only (their errors are too small to see at this scale). "
+        "Thin lines in each n's colour: the paper's single k per n, the slope "
+        "2 gamma = k (1 - alpha^2) through the origin with its own weights (k and its "
+        "error in the legend), for comparison only (figure 5 has k_alpha); dashed: "
+        "Haff's k = 1; dotted: the molecular-chaos value k = 0.9 for the uniform start. "
+        "Lower panel: 2 gamma / (1 - alpha^2) with its calibrated standard error, the "
+        "n series offset sideways (within the range the axis label states) so that each "
+        "can be told apart."
+    ),
+    "fig5": (
+        "Figure 5 of the paper, as k_alpha = 2 gamma/(1 - alpha^2) against n: one colour "
+        "per alpha, each point with its calibrated standard error (the variance model "
+        "checked by the calibration scene), the alphas offset slightly in n so that their "
+        "error bars do not hide each other; thin lines: the weighted fit of k_alpha "
+        "against log10 n per alpha, whose pooled slope and 95% interval the title gives. "
+        "Grey squares, dashed: the paper's single k per n (slope of 2 gamma against "
+        "1 - alpha^2 through the origin), for comparison only.  Horizontal lines: "
+        "k = 1 (dashed; Haff, or molecular chaos for a Gaussian start) and k = 0.9 "
+        "(dotted; molecular chaos for the paper's uniform start)."
+    ),
+}
+# the README gallery's row of each figure: (this work, what the paper showed)
+GALLERY = {
+    "fig2": (
+        "T(τ) for every α at n = 10⁴ on a log τ axis: mean over seeds, ±1 sd band, × at each run's collapse onset; below, the sd over seeds as a percentage of T",
+        "Fig. 2: T(τ) for several α",
+    ),
+    "fig3": (
+        "ln T(τ): straight at first (Haff), then bending away, sooner for smaller α; black-edged with end marks: the fitted line over the objective fit window",
+        "Fig. 3: the same on a log scale",
+    ),
+    "fig4": (
+        "2γ against α², one colour per n from 10³ to 10⁶, with the paper's slope through the origin per n (for comparison); below, 2γ/(1 − α²) ± se, the n series offset sideways",
+        "Fig. 4: 2γ against α² per n (n up to ~3·10⁴)",
+    ),
+    "fig5": (
+        "k_α = 2γ/(1 − α²) ± calibrated se against n, per α, with its fitted trend in log₁₀ n; grey: the paper's single k; kinetic theory 0.9 (uniform start) and 1 (Gaussian)",
+        "Fig. 5: k < 1, \"growing toward 1 with n\"",
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.figures import haff_fit, temperature
     from ..plots.kalpha import k_alpha_vs_n

@@ -54,6 +54,19 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "k_windows": (
+        "k against n for the uniform and the Gaussian start, with walls and on a ring, "
+        "for three fit windows set in advance as ranges of the cooling depth ln(T0/T) "
+        "of the ensemble mean (each also ending before any seed's collapse).  Kinetic "
+        "theory under molecular chaos gives k = 0.9 at the start for the uniform "
+        "distribution and k = 1 for a Gaussian one."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import k_windows
 

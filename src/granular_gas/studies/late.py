@@ -245,6 +245,27 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "late_regime": (
+        "The late-time regime on a ring against the sticky gas (ballistic aggregation) "
+        "at equal n, L and seed count.  (a) T/T0 (t omega0)^(2/3) against t omega0, "
+        "mean over seeds, per alpha and for the sticky gas (black): flat where "
+        "T ~ t^(-2/3) (Ben-Naim, Chen, Doolen & Redner, PRL 83, 4069, 1999); shaded: "
+        "the fit windows (the last decades before t_end, set in advance); dotted, in "
+        "each alpha's colour: Haff's law with k = 0.9, no free parameter; the legend "
+        "gives each fitted beta.  (b) Cluster mass against t omega0: for the sticky gas "
+        "n / clusters (black line); for the inelastic gas (dots) the size of the groups "
+        "of grains moving together, twice the lag at which the velocity correlation "
+        "along the ring falls to 1/2; dotted: t^(2/3); the legend gives each fitted "
+        "exponent z of mass ~ t^z.  (c, d) The velocity profile v/sqrt(T) at t_end of "
+        "one seed per alpha, against position and against grain index, offset by 3 per "
+        "alpha."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.late import late_regime
 

@@ -58,6 +58,18 @@ def render(m):
             f"of the exact solution after {m['elastic_events_max']:.2g} events.")
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "numerics_error": (
+        "The engine's own error as events accumulate: the energy ledger (sum of the "
+        "per-collision losses against T0 - T), its worst renormalisation epoch, the "
+        "drift of the running energy sum, and for alpha = 1 the largest position error "
+        "against the exact solution (free ghost particles reflected at the walls)."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.accuracy import numerics
 

@@ -106,6 +106,23 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "regularization_convergence": (
+        "The figure-6 (cluster, top row) and figure-7 (velocity, bottom row) scenes rerun "
+        "for several t_c (TC model, solid) and delta (velocity cutoff, dashed).  Left: "
+        "ln(T/T0) against tau, mean over seeds.  Middle, top: the fraction of "
+        "clusters at least a given size at the end (colours as in the ln T panel); middle, bottom: the kurtosis of the "
+        "velocity distribution at two tau against t_c or delta (dotted: the Gaussian's "
+        "3).  Right: the final ln(T/T0) with its standard error over seeds against t_c "
+        "or delta, and (faint, right axis) the percentage of collisions made elastic. "
+        "A red cross at the foot of a right panel, where present, marks a value missing "
+        "because some seeds collapsed."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.accuracy import regularization
 

@@ -79,6 +79,21 @@ def render(s):
             "largest zero-time fraction over the seeds): " + "; ".join(parts) + ".")
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "resolution": (
+        "Resolution inside clusters: the paper's figure-6 case (n, L and alpha from "
+        "``resolution.case`` in the config) run to tau_end with the TC model for every "
+        "t_c and with the velocity cutoff for every delta.  Left: the fraction of "
+        "collisions that took zero floating-point time (the engine keeps gaps and a "
+        "clock relative to a moving origin, so it should be near none); middle: the "
+        "smallest gap of the snapshots relative to the mean gap L/n; right: collisions "
+        "per unit of physical time, the price of reaching late times."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.resolution import resolution
 

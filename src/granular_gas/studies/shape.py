@@ -58,6 +58,18 @@ def render(s):
     return f"Bimodality at a cooling depth of about {s['depth']:g}: " + "; ".join(parts) + " (below 1: two peaks)."
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "velocity_shape": (
+        "The distribution of c = v/sqrt(T) at equal cooling stages for several alpha: "
+        "its kurtosis (uniform 1.8, Gaussian 3), a bimodality ratio P(0)/max P (below "
+        "1 when two symmetric peaks form), and the distributions at a cooling depth of "
+        "about 1.5 e-folds."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import velocity_shape
 

@@ -63,6 +63,22 @@ def render(s):
             f"largest energy-ledger error {s['ledger_error_max']:.1e}; {s['nan_or_inf_cells']} NaN or inf cells in the table.")
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "stiff_cases": (
+        "Stiff and extreme cases: one cell per run, a row per change of the base case "
+        "(alpha, n, density, v_max, a long run) and a column per boundary and "
+        "regularisation.  The colour is the run's status; the text is its energy-ledger "
+        "error abs(T0 - T - sum of losses) / T0.  Every run ends by its budget with a "
+        "status; the table stiff_cases.csv also has each run's collapse onset, fractions "
+        "of regularised and zero-time collisions, momentum error on a ring, final ln T "
+        "and wall time, with a value that does not exist written as text (for example "
+        "\"no collapse\")."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.accuracy import stiff_matrix
 

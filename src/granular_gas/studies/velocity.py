@@ -55,6 +55,28 @@ def render(s):
     return text + "."
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "fig7": (
+        "Figure 7 of the paper: the distribution of the scaled velocity v/sqrt(T) at "
+        "several tau, pooled over the seeds of ensemble "
+        "``{figures[velocity][ensemble]}``; dashed: a Gaussian "
+        "of the same variance; the lowest panel shows every tau on a log scale, for the "
+        "tails.  The case collapses without "
+        "regularisation, so it runs with the TC model (title: t_c and the elastic "
+        "fraction).  The kurtosis at each tau is in summary.json."
+    ),
+}
+# the README gallery's row of each figure: (this work, what the paper showed)
+GALLERY = {
+    "fig7": (
+        "α = 0.95, n = L = 3·10⁴: distributions of v/√T from τ = 0 to 100, with a Gaussian (TC model); below, every τ on a log scale for the tails; the kurtosis per τ is in the results below",
+        "Fig. 7: uniform → bimodal → Gaussian with wide wings",
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.figures import velocity_distributions
 
