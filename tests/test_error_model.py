@@ -45,15 +45,17 @@ def synthetic_ensemble(rng, ns=(300, 1000, 3000), alphas=(0.7, 0.8, 0.9, 0.95), 
 # -- pieces -----------------------------------------------------------------------
 
 
-def test_special_functions():
+def test_the_log_variance_moments_and_the_chi2_quantile_are_exact():
+    # E[ln s^2 / sigma^2] = digamma(d/2) - ln(d/2), var = trigamma(d/2): exact values at d = 1, 2
     euler = 0.5772156649015329
-    assert St._digamma(1.0) == pytest.approx(-euler, abs=1e-12)
-    assert St._digamma(0.5) == pytest.approx(-euler - 2 * math.log(2), abs=1e-12)
-    assert St._trigamma(1.0) == pytest.approx(math.pi**2 / 6, abs=1e-12)
-    assert St._trigamma(0.5) == pytest.approx(math.pi**2 / 2, abs=1e-12)
-    assert St.chi2_quantile95(1) == pytest.approx(3.8415, abs=1e-4)
-    assert St.chi2_quantile95(4) == pytest.approx(9.4877, rel=5e-3)
-    assert St.chi2_quantile95(30) == pytest.approx(43.773, rel=5e-3)
+    assert St.log_variance_bias(2) == pytest.approx(-euler, abs=1e-12)
+    assert St.log_variance_bias(1) == pytest.approx(-euler - math.log(2), abs=1e-12)
+    assert St.log_variance_var(2) == pytest.approx(math.pi**2 / 6, abs=1e-12)
+    assert St.log_variance_var(1) == pytest.approx(math.pi**2 / 2, abs=1e-12)
+    # chi^2 95 % points: exact for 2 dof (-2 ln 0.05), tables to their printed digits beyond
+    assert St.chi2_quantile95(2) == pytest.approx(-2 * math.log(0.05), abs=1e-12)
+    for dof, table in ((1, 3.841459), (3, 7.814728), (4, 9.487729), (30, 43.772972)):
+        assert St.chi2_quantile95(dof) == pytest.approx(table, abs=5e-7), dof
 
 
 def test_log_variance_bias_and_spread():

@@ -153,3 +153,12 @@ def test_jobs_run_in_threads_through_snakemake_s_execution_settings():
     assert run_jobs_in_threads(Workflow()) is True
     assert Workflow.execution_settings.use_threads is True
     assert run_jobs_in_threads(object()) is False  # another Snakemake's internals: jobs run in processes
+
+
+def test_the_regularisation_rule_passes_its_variants_as_records(cfg):
+    rule = gs.compute_rule("regularization", cfg, "o")
+    variants = rule["params"]["load"]["variants"]
+    assert [(v["scene"], v["model"], v["value"], v["ensemble"]) for v in variants] == gp.regularization_variants(cfg)
+    assert sorted(rule["input"]) == sorted(f"runs_{v['ensemble']}" for v in variants)  # one input per variant
+    for v in variants:
+        assert rule["input"][f"runs_{v['ensemble']}"] == gp.ensemble_runs(cfg, "o", v["ensemble"])

@@ -1,46 +1,25 @@
-"""Small statistics without scipy: the log of a sample variance, weighted least
-squares, a chi-squared quantile, and when to inflate an error by sqrt(chi2/dof)."""
+"""Small statistics: the log of a sample variance, weighted least squares, a
+chi-squared quantile, and when to inflate an error by sqrt(chi2/dof).  The
+special functions and the quantile are scipy's."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+from scipy import special
 
 Z95 = 1.959963984540054
 
 
-# -- special functions (no scipy) --------------------------------------------
-
-
-def _digamma(x):
-    x = float(x)
-    out = 0.0
-    while x < 10.0:
-        out -= 1.0 / x
-        x += 1.0
-    f = 1.0 / (x * x)
-    return out + math.log(x) - 0.5 / x - f * (1 / 12 - f * (1 / 120 - f * (1 / 252 - f * (1 / 240 - f / 132))))
-
-
-def _trigamma(x):
-    x = float(x)
-    out = 0.0
-    while x < 10.0:
-        out += 1.0 / (x * x)
-        x += 1.0
-    f = 1.0 / (x * x)
-    return out + 1.0 / x + 0.5 * f + (1.0 / x) * f * (1 / 6 - f * (1 / 30 - f * (1 / 42 - f / 30)))
-
-
 def log_variance_bias(dof):
     """E[ln s^2] - ln sigma^2 for a normal sample variance with ``dof`` degrees of freedom."""
-    return _digamma(0.5 * dof) - math.log(0.5 * dof)
+    return float(special.digamma(0.5 * dof)) - math.log(0.5 * dof)
 
 
 def log_variance_var(dof):
     """var[ln s^2] for a normal sample variance with ``dof`` degrees of freedom."""
-    return _trigamma(0.5 * dof)
+    return float(special.polygamma(1, 0.5 * dof))
 
 
 # -- weighted least squares ----------------------------------------------------
@@ -68,14 +47,8 @@ def wls(X, y, se):
 
 
 def chi2_quantile95(dof):
-    """The 95 % point of chi^2 with ``dof`` degrees of freedom (exact for 1 and 2,
-    Wilson-Hilferty beyond: within 0.5 % for dof >= 3)."""
-    if dof == 1:
-        return 3.841458820694124
-    if dof == 2:
-        return 5.991464547107979
-    h = 2.0 / (9.0 * dof)
-    return dof * (1.0 - h + 1.6448536269514722 * math.sqrt(h)) ** 3
+    """The 95 % point of chi^2 with ``dof`` degrees of freedom."""
+    return float(special.chdtri(dof, 0.05))  # the inverse of chi^2's survival function
 
 
 def scaled_se(se, chi2_per_dof, dof):

@@ -19,13 +19,11 @@ from ..output import open_run
 log = logging.getLogger("granular_gas")
 
 
-def load(inputs):
-    """``inputs``: {"scene/model/value": run paths}."""
-    variants = []
-    for key, paths in inputs.items():
-        scene, model, value = key.split("/")
-        variants.append((scene, model, float(value), [open_run(p) for p in paths]))
-    return {"variants": variants}
+def load(inputs, variants):
+    """``variants``: [{scene, model, value, ensemble}], one record per variant;
+    ``inputs["runs_<ensemble>"]``: the run paths of each variant's ensemble."""
+    return {"variants": [(v["scene"], v["model"], float(v["value"]), [open_run(p) for p in inputs[f"runs_{v['ensemble']}"]])
+                         for v in variants]}
 
 
 def compute(data, scenes, references):
@@ -135,7 +133,14 @@ def plot(tables, outputs, style):
 def rule_inputs(cfg, out):
     from ..plan import ensemble_runs, regularization_variants
 
-    return {f"{scene}/{model}/{value}": ensemble_runs(cfg, out, name) for scene, model, value, name in regularization_variants(cfg)}
+    return {f"runs_{name}": ensemble_runs(cfg, out, name) for _, _, _, name in regularization_variants(cfg)}
+
+
+def rule_load(cfg, out):
+    from ..plan import regularization_variants
+
+    return dict(variants=[dict(scene=scene, model=model, value=value, ensemble=name)
+                          for scene, model, value, name in regularization_variants(cfg)])
 
 
 def rule_options(cfg):
