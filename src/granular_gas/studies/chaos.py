@@ -52,8 +52,36 @@ def render(s):
     return "Molecular chaos (cooling rate over 1 − α², ring): " + "; ".join(parts) + "."
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "molecular_chaos": (
+        "The molecular-chaos test on a ring: the measured cooling rate ``-d ln T/d tau`` "
+        "(centred difference of the ensemble mean), the collision average "
+        "``(1 - alpha^2) R`` with ``R = <g^2>/(4T)`` over the collisions (exact energy "
+        "bookkeeping) and the prediction ``(1 - alpha^2) <|g|^3>/(4T <|g|>)`` with g the "
+        "difference of two independent velocities drawn from the distribution measured "
+        "at the same tau.  All three are shown divided by ``1 - alpha^2``.  Vertical "
+        "lines: collapse onsets of the seeds."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import chaos
 
     onsets = {float(a): g["collapse_tau"].tolist() for a, g in tables["onsets"].groupby("alpha")}
     chaos(tables["rates"], tables["prediction"], onsets, outputs["molecular_chaos"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs, series_groups
+
+    return {"series": series_groups(cfg, out, cfg["beyond"]["chaos"])[0], "runs": ensemble_runs(cfg, out, cfg["beyond"]["chaos"])}
+
+
+def rule_load(cfg, out):
+    from ..plan import series_groups
+
+    return dict(groups=series_groups(cfg, out, cfg["beyond"]["chaos"])[1])

@@ -54,7 +54,32 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "k_windows": (
+        "k against n for the uniform and the Gaussian start, with walls and on a ring, "
+        "for three fit windows set in advance as ranges of the cooling depth ln(T0/T) "
+        "of the ensemble mean (each also ending before any seed's collapse).  Kinetic "
+        "theory under molecular chaos gives k = 0.9 at the start for the uniform "
+        "distribution and k = 1 for a Gaussian one."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import k_windows
 
     k_windows(tables["k"], outputs["k_windows"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_series
+
+    return {name: ensemble_series(cfg, out, name) for name in cfg["beyond"]["k_windows"]["ensembles"]}
+
+
+def rule_options(cfg):
+    fit = cfg["haff_fit"]
+    return dict(windows=cfg["beyond"]["k_windows"]["windows"], collapse_margin=fit["collapse_margin"], min_points=fit["min_points"])

@@ -245,7 +245,48 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "late_regime": (
+        "The late-time regime on a ring against the sticky gas (ballistic aggregation) "
+        "at equal n, L and seed count.  (a) T/T0 (t omega0)^(2/3) against t omega0, "
+        "mean over seeds, per alpha and for the sticky gas (black): flat where "
+        "T ~ t^(-2/3) (Ben-Naim, Chen, Doolen & Redner, PRL 83, 4069, 1999); shaded: "
+        "the fit windows (the last decades before t_end, set in advance); dotted, in "
+        "each alpha's colour: Haff's law with k = 0.9, no free parameter; the legend "
+        "gives each fitted beta.  (b) Cluster mass against t omega0: for the sticky gas "
+        "n / clusters (black line); for the inelastic gas (dots) the size of the groups "
+        "of grains moving together, twice the lag at which the velocity correlation "
+        "along the ring falls to 1/2; dotted: t^(2/3); the legend gives each fitted "
+        "exponent z of mass ~ t^z.  (c, d) The velocity profile v/sqrt(T) at t_end of "
+        "one seed per alpha, against position and against grain index, offset by 3 per "
+        "alpha."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.late import late_regime
 
     late_regime(tables["exponents"], tables["curves"], tables["clusters"], tables["profile"], outputs["late_regime"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs, late_variants, table_path
+
+    return {"runs": [p for _, _, name in late_variants(cfg) for p in ensemble_runs(cfg, out, name)],
+            "sticky": [table_path(out, "late_sticky_runs")]}
+
+
+def rule_load(cfg, out):
+    from ..plan import late_variants, series_groups
+
+    return dict(groups=[(model, value, series_groups(cfg, out, name)[1]) for model, value, name in late_variants(cfg)])
+
+
+def rule_options(cfg):
+    spec = cfg["beyond"]["late"]
+    return dict(decades=spec["decades"], min_haff_times=spec["min_haff_times"], gap_fraction=spec["gap_fraction"],
+                profile_grains=spec["profile_grains"])

@@ -19,13 +19,11 @@ from ..output import open_run
 log = logging.getLogger("granular_gas")
 
 
-def load(inputs):
-    """``inputs``: {"scene/model/value": run paths}."""
-    variants = []
-    for key, paths in inputs.items():
-        scene, model, value = key.split("/")
-        variants.append((scene, model, float(value), [open_run(p) for p in paths]))
-    return {"variants": variants}
+def load(inputs, variants):
+    """``variants``: [{scene, model, value, ensemble}], one record per variant;
+    ``inputs["runs_<ensemble>"]``: the run paths of each variant's ensemble."""
+    return {"variants": [(v["scene"], v["model"], float(v["value"]), [open_run(p) for p in inputs[f"runs_{v['ensemble']}"]])
+                         for v in variants]}
 
 
 def compute(data, scenes, references):
@@ -106,9 +104,46 @@ def render(s):
     return "\n".join(lines)
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "regularization_convergence": (
+        "The figure-6 (cluster, top row) and figure-7 (velocity, bottom row) scenes rerun "
+        "for several t_c (TC model, solid) and delta (velocity cutoff, dashed).  Left: "
+        "ln(T/T0) against tau, mean over seeds.  Middle, top: the fraction of "
+        "clusters at least a given size at the end (colours as in the ln T panel); middle, bottom: the kurtosis of the "
+        "velocity distribution at two tau against t_c or delta (dotted: the Gaussian's "
+        "3).  Right: the final ln(T/T0) with its standard error over seeds against t_c "
+        "or delta, and (faint, right axis) the percentage of collisions made elastic. "
+        "A red cross at the foot of a right panel, where present, marks a value missing "
+        "because some seeds collapsed."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.accuracy import regularization
 
     sizes = tables["sizes"]
     by_scene = {scene: g for scene, g in sizes.groupby("scene")} if len(sizes) else {}
     regularization(tables["convergence"], tables["curves"], by_scene, outputs["regularization_convergence"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs, regularization_variants
+
+    return {f"runs_{name}": ensemble_runs(cfg, out, name) for _, _, _, name in regularization_variants(cfg)}
+
+
+def rule_load(cfg, out):
+    from ..plan import regularization_variants
+
+    return dict(variants=[dict(scene=scene, model=model, value=value, ensemble=name)
+                          for scene, model, value, name in regularization_variants(cfg)])
+
+
+def rule_options(cfg):
+    from ..plan import regularization_references
+
+    return dict(scenes=cfg["regularization_study"]["scenes"], references=regularization_references(cfg))

@@ -58,7 +58,32 @@ def render(s):
     return f"Bimodality at a cooling depth of about {s['depth']:g}: " + "; ".join(parts) + " (below 1: two peaks)."
 
 
+# the figures' captions (the report's; rendered with the expanded config by
+# str.format, e.g. {figures[clusters][min_grains]})
+CAPTIONS = {
+    "velocity_shape": (
+        "The distribution of c = v/sqrt(T) at equal cooling stages for several alpha: "
+        "its kurtosis (uniform 1.8, Gaussian 3), a bimodality ratio P(0)/max P (below "
+        "1 when two symmetric peaks form), and the distributions at a cooling depth of "
+        "about 1.5 e-folds."
+    ),
+}
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import velocity_shape
 
     velocity_shape(tables["shape"], tables["distributions"], DEPTH, outputs["velocity_shape"])
+
+
+# -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
+def rule_inputs(cfg, out):
+    from ..plan import ensemble_runs
+
+    return {"runs": ensemble_runs(cfg, out, cfg["beyond"]["shape"])}
+
+
+def rule_load(cfg, out):
+    from ..plan import series_groups
+
+    return dict(groups=series_groups(cfg, out, cfg["beyond"]["shape"])[1])
