@@ -44,7 +44,7 @@ def test_the_files_of_an_ensemble(cfg):
 
 
 def test_the_stiff_groups_hold_every_case_once(cfg):
-    from granular_gas.analysis.cases import stiff_cases
+    from granular_gas.cases import stiff_cases
 
     groups = gp.stiff_groups(cfg)
     cases = stiff_cases(cfg["stiff"])

@@ -275,7 +275,7 @@ def _check_engine_scenes(config):
         for t in num["elastic"]["t_end"]:
             _run_check(f"numerics.elastic (t_end = {t})", **{**num["elastic"]["base"], "t_end": float(t)})
     if config.get("stiff"):
-        from .analysis.cases import stiff_cases
+        from .cases import stiff_cases
 
         try:
             cases = stiff_cases(config["stiff"])

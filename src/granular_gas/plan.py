@@ -56,7 +56,7 @@ def stiff_groups(cfg):
     """{"<boundary>-<regularization>": [case, ...]} of the stiff scene, one job per group ({} without one)."""
     if not cfg.get("stiff"):
         return {}
-    from .analysis.cases import stiff_cases
+    from .cases import stiff_cases
 
     groups = {}
     for case in stiff_cases(cfg["stiff"]):

@@ -9,7 +9,7 @@ import logging
 
 import pandas as pd
 
-from ..analysis.cases import describe_run, elastic_error
+from ..cases import describe_run, elastic_error
 from ..simulation import simulate
 
 log = logging.getLogger("granular_gas")

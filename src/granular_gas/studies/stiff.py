@@ -12,7 +12,7 @@ import math
 
 import pandas as pd
 
-from ..analysis.cases import run_case
+from ..cases import run_case
 from .tables import read_csv
 
 log = logging.getLogger("granular_gas")

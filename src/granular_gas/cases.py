@@ -12,9 +12,9 @@ import time
 
 import numpy as np
 
-from ..simulation import simulate
-from ..state import initial_state
-from ..params import ParameterError, RunParameters
+from .simulation import simulate
+from .state import initial_state
+from .params import ParameterError, RunParameters
 
 NO_COLLAPSE = "no collapse"
 
