@@ -40,7 +40,7 @@ def issue_cases():
     for label, kw, pts in cases:
         ds = gg.simulate(record_tau=np.linspace(0, kw["tau_end"], pts), **kw)
         r = detect_in_run(ds)
-        print(f"{label:45s} status={ds.attrs['status']} engine_flag={ds.attrs['collapse_detected']} clock_stall_tau={stall_tau(ds['tau'].values, ds['t'].values)} "
+        print(f"{label:45s} status={ds.attrs['status']} engine_flag={ds.attrs['collapse_detected']} clock_stall_tau={stall_tau(ds['tau'].values, ds['physical_time'].values)} "
               f"onset_tau={r['onset_tau']} onset_t={r['onset_t']} detected_tau={r['detected_tau']} max_ratio={r['max_ratio']:.3g} zero_time_after={r['zero_time_after_onset']}")
 
 
@@ -62,7 +62,7 @@ def haff_sweep():
                 late_end = tau[np.argmax(drop > 3)] if np.any(drop > 3) else np.nan
                 for s, r in enumerate(runs):
                     d = detect_in_run(r)
-                    tab = clock_ratio(r["tau"].values, r["ln_T"].values, ln_t=r["ln_t"].values, omega0=d["omega0"])
+                    tab = clock_ratio(r["tau"].values, r["ln_T"].values, ln_t=r["ln_physical_time"].values, omega0=d["omega0"])
                     inside = tab[tab["tau_end"] <= tau[i1 - 1]]
                     rows.append({"init": init, "n": n, "alpha": a, "seed": s, "window_end": tau[i1 - 1], "late_window_end": late_end,
                                  "ratio_min_window": inside["ratio"].min(), "ratio_max_window": inside["ratio"].max(),
@@ -104,7 +104,7 @@ def clustering():
         ds = gg.simulate(n=n, length=float(n), alpha=a, seed=0, boundary=bnd, tau_end=te, record_tau=np.linspace(0, te, 601),
                          snapshot_tau=snaps, on_collapse="continue")
         d = detect_in_run(ds)
-        tab = clock_ratio(ds["tau"].values, ds["ln_T"].values, ln_t=ds["ln_t"].values, omega0=d["omega0"])
+        tab = clock_ratio(ds["tau"].values, ds["ln_T"].values, ln_t=ds["ln_physical_time"].values, omega0=d["omega0"])
         print(f"n={n} alpha={a} {bnd}: engine {ds.attrs['collapse_detected']}, flagged {d['detected']} onset {d['onset_tau']}, max ratio {d['max_ratio']:.3g}")
         for s in snaps:
             g = ds["gap"].sel(snapshot_tau=s).values

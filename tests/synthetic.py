@@ -18,9 +18,9 @@ def run(seed, n=1000, alpha=0.9, tau=None, ln_T=None, t=None, init="uniform", bo
         coords["tau"] = ("tau", tau)
         data_vars["ln_T"] = ("tau", np.asarray(ln_T, float))
         t = np.asarray(t if t is not None else tau, float)
-        data_vars["t"] = ("tau", t)
+        data_vars["physical_time"] = ("tau", t)
         with np.errstate(divide="ignore"):
-            data_vars["ln_t"] = ("tau", np.log(t))
+            data_vars["ln_physical_time"] = ("tau", np.log(t))
     for name, spec in data.items():
         if name.endswith("_coord"):
             coords[name[: -len("_coord")]] = spec

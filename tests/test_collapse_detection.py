@@ -143,7 +143,7 @@ def test_haff_slow_collapse_flagged(seed):
     tau_end = 8 / (1 - alpha**2)
     ds = gg.simulate(n=10000, length=1e4, alpha=alpha, seed=seed, tau_end=tau_end, record_tau=np.linspace(0, tau_end, 321))
     assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
-    stop = stall_tau(ds["tau"].values, ds["t"].values)
+    stop = stall_tau(ds["tau"].values, ds["physical_time"].values)
     assert stop is not None and 60 < stop < 80
     res = detect_in_run(ds)
     assert res["detected"]
@@ -160,7 +160,7 @@ def test_velocity_case_with_tc_flagged():
     # the figure-7 case: n = L = 3e4, alpha = 0.95, TC model, clock stalls near tau = 60
     ds = gg.simulate(n=30000, length=3e4, alpha=0.95, seed=0, regularization="tc", t_c=1e-8, tau_end=100,
                      record_tau=np.linspace(0, 100, 201))
-    stop = stall_tau(ds["tau"].values, ds["t"].values)
+    stop = stall_tau(ds["tau"].values, ds["physical_time"].values)
     assert stop is not None and 55 < stop < 65
     res = detect_in_run(ds)
     assert res["detected"] and abs(res["onset_tau"] - stop) <= 5.0
@@ -189,7 +189,7 @@ def test_haff_fit_window_not_flagged(init, alpha):
     window_end = ds["tau"].values[np.argmax(ln_T[0] - ln_T > 1.0)]
     res = detect_in_run(ds)
     assert not res["detected"] or res["onset_tau"] > window_end
-    table = clock_ratio(ds["tau"].values, ln_T, ln_t=ds["ln_t"].values, omega0=res["omega0"])
+    table = clock_ratio(ds["tau"].values, ln_T, ln_t=ds["ln_physical_time"].values, omega0=res["omega0"])
     inside = table[table["tau_end"] <= window_end]
     assert len(inside) > 5
     assert inside["ratio"].between(0.8, 1.2).all()

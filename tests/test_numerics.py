@@ -34,7 +34,7 @@ def test_renormalisation_is_bit_transparent(monkeypatch):
     assert with_renorm.attrs["wall_hits"] == without.attrs["wall_hits"]
     np.testing.assert_array_equal(with_renorm.x.values, without.x.values)
     np.testing.assert_array_equal(with_renorm.v.values, without.v.values)
-    np.testing.assert_array_equal(with_renorm.t.values, without.t.values)
+    np.testing.assert_array_equal(with_renorm.physical_time.values, without.physical_time.values)
     # the reported ln T is exact: it matches the snapshots' velocities
     for k, tau in enumerate(with_renorm.snapshot_tau.values):
         exact = math.log(np.mean(with_renorm.v.values[k] ** 2))
@@ -54,8 +54,8 @@ def test_temperature_far_below_the_float_range_stays_exact():
     assert np.all(np.diff(ln_temp) < 0)
     assert ds.attrs["energy_ledger_epoch_error_max"] < 1e-12
     # physical time grows like T^(-1/2): beyond the float range, ln t is exact
-    assert np.all(np.diff(ds.ln_t.values[1:]) > 0) and ds.ln_t.values[-1] > 709
-    assert np.isinf(ds.t.values[-1])
+    assert np.all(np.diff(ds.ln_physical_time.values[1:]) > 0) and ds.ln_physical_time.values[-1] > 709
+    assert np.isinf(ds.physical_time.values[-1])
 
 
 @pytest.mark.parametrize("v_max", [1e-200, 1e150])
@@ -65,4 +65,4 @@ def test_extreme_velocity_scales_give_the_same_dynamics(v_max):
     ref = gg.simulate(v_max=1.0, **kw)
     ds = gg.simulate(v_max=v_max, **kw)
     np.testing.assert_allclose(ds.ln_T.values - 2 * math.log(v_max), ref.ln_T.values, rtol=1e-12)
-    np.testing.assert_allclose(ds.t.values * v_max, ref.t.values, rtol=1e-12)
+    np.testing.assert_allclose(ds.physical_time.values * v_max, ref.physical_time.values, rtol=1e-12)

@@ -153,7 +153,7 @@ def test_renormalisation_is_bit_transparent_with_origin_moves(monkeypatch):
     assert without.attrs["renormalisations"] == 0
     assert run0.state.es[L.E_SHIFTS] == run.state.es[L.E_SHIFTS]
     assert with_renorm.attrs["collisions"] == without.attrs["collisions"]
-    for name in ("x", "v", "gap", "t"):
+    for name in ("x", "v", "gap", "physical_time"):
         np.testing.assert_array_equal(with_renorm[name].values, without[name].values)
 
 

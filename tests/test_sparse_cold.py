@@ -26,7 +26,7 @@ def _same(a, b):
     for key in ("collisions", "wall_hits", "zero_time_collisions", "final_ln_T", "final_t", "collapse_detected"):
         assert a.attrs[key] == b.attrs[key], key
     assert a.attrs.get("collapse_tau") == b.attrs.get("collapse_tau")
-    for key in ("ln_T", "t", "gap", "v"):
+    for key in ("ln_T", "physical_time", "gap", "v"):
         np.testing.assert_array_equal(a[key].values, b[key].values, err_msg=key)
 
 

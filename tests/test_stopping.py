@@ -30,7 +30,7 @@ def test_two_grains_on_a_ring_meet_on_both_sides():
     # seam after a gap of 9, then again after 10 (elastic: velocities swap)
     ds = gg.simulate(x0=[1.0, 2.0], v0=[-1.0, 1.0], length=10.0, boundary="periodic", alpha=1.0, tau_end=3, record_tau=[0, 1, 2, 3])
     assert ds.attrs["status"] == "tau_end"
-    np.testing.assert_allclose(ds.t.values, [0.0, 4.5, 9.5, 14.5], rtol=1e-14)
+    np.testing.assert_allclose(ds.physical_time.values, [0.0, 4.5, 9.5, 14.5], rtol=1e-14)
 
 
 def test_event_budget():
@@ -78,7 +78,7 @@ def test_paper_figure6_case_stalling_without_an_engine_collapse_is_judged_by_its
     assert ds.attrs["status"] == "tau_end" and ds.attrs["collapse_detected"] == 0
     assert ds.attrs["slow_collapse_detected"] == 1
     assert 20 < ds.attrs["slow_collapse_tau"] < 100
-    t = ds.t.values
+    t = ds.physical_time.values
     assert t[-1] - t[20] < 0.05 * t[20]  # from tau = 210 on the clock hardly moves
 
 
@@ -94,5 +94,5 @@ def test_paper_figure6_case_collapses_without_regularisation():
     assert ds.attrs["collapse_grains"] >= 30
     assert 2100 < ds.attrs["collapse_t"] < 2200
     # the cluster absorbs the collisions: tau runs on, the clock hardly moves
-    t50, t100 = ds.t.values
+    t50, t100 = ds.physical_time.values
     assert t100 - t50 < 1e-3 * t50

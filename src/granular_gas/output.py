@@ -50,8 +50,9 @@ def describe(result):
         coords["tau"] = ("tau", rec["tau"], {"long_name": "grain-grain collisions per grain, tau = 2N/n", "units": "1"})
         data_vars["ln_T"] = _var("tau", rec["ln_T"], "natural log of the granular temperature T = <v^2> (exact; use it where T underflows)")
         data_vars["T"] = _var("tau", np.exp(rec["ln_T"]), "granular temperature T = <v^2> (mean square velocity per grain; 0 where it underflows float64)")
-        data_vars["t"] = _var("tau", rec["t"], "physical time since the start (inf beyond 1.8e308: use ln_t)")
-        data_vars["ln_t"] = _var("tau", rec["ln_t"], "natural log of the physical time (exact at any magnitude; -inf at t = 0)")
+        # not "t": netCDF names are case-insensitive to CF, and "T" is the temperature
+        data_vars["physical_time"] = _var("tau", rec["t"], "physical time t since the start (inf beyond 1.8e308: use ln_physical_time)")
+        data_vars["ln_physical_time"] = _var("tau", rec["ln_t"], "natural log of the physical time t (exact at any magnitude; -inf at t = 0)")
         data_vars["wall_hits"] = _var("tau", rec["wall_hits"], "wall collisions so far")
         data_vars["zero_time_collisions"] = _var("tau", rec["zero_time"], "events so far that took zero floating-point time (the clock moved by at most one ulp)")
         data_vars["tc_elastic_collisions"] = _var("tau", rec["tc_elastic"], "collisions so far made elastic by the TC model")

@@ -98,6 +98,9 @@ def write_netcdf(ds, path):
             encoding[name] = {"fletcher32": True}
             if name in stored.data_vars and var.size > 64:
                 encoding[name].update(zlib=True, complevel=4)
+        if name in var.dims:
+            # a coordinate variable has no missing values: CF (2.5.1) forbids its _FillValue, which xarray adds to floats
+            encoding.setdefault(name, {})["_FillValue"] = None
     problem = utf8_problem(os.path.abspath(os.fspath(path)))
     if problem:
         raise TargetError(f"cannot write the run file {os.fspath(path)!r}: {problem}")
@@ -151,6 +154,30 @@ def _check_trailer(path):
     return None
 
 
+# variables renamed since older files were written (CF compares names
+# case-insensitively: "t" and "ln_t" clashed with the temperature's "T", "ln_T")
+RENAMED = {"t": "physical_time", "ln_t": "ln_physical_time", "ln_t_seed": "ln_physical_time_seed"}
+
+
+class RenamedVariablesWarning(UserWarning):
+    """A run file written with older variable names, read with the current ones."""
+
+
+def _current_names(ds, path):
+    """``ds`` with the variables of :data:`RENAMED` under their current names, saying so."""
+    old = {a: b for a, b in RENAMED.items() if a in ds.variables and b not in ds.variables}
+    if not old:
+        return ds
+    import warnings
+
+    changes = ", ".join(f"{a!r} -> {b!r}" for a, b in old.items())
+    warnings.warn(f"run file {path!r} has older variable names, read as {changes} (write it again to store the current names)",
+                  RenamedVariablesWarning, stacklevel=3)
+    ds = ds.rename(old)
+    ds.encoding["renamed_variables"] = old
+    return ds
+
+
 def open_run(path, verify=True):
     """Load a file written by :func:`write_netcdf` fully into memory (and close it).
 
@@ -158,7 +185,10 @@ def open_run(path, verify=True):
     missing, truncated or corrupt file raises an error naming it
     (:class:`FileNotFoundError`, :class:`CorruptFileError`) instead of
     returning changed data.  ``verify=False`` skips the content checksum (for
-    files written by other programs).
+    files written by other programs).  A file written with older variable
+    names (``t``, ``ln_t``) is returned with the current ones (``physical_time``,
+    ``ln_physical_time``; :data:`RENAMED`), with a :class:`RenamedVariablesWarning`
+    that says what changed; ``ds.encoding["renamed_variables"]`` keeps the map.
     """
     path = os.fspath(path)
     if not os.path.exists(path):
@@ -190,4 +220,4 @@ def open_run(path, verify=True):
                 reason="its contents do not match the checksum written with them",
             )
     ds.encoding[CHECKSUM_ATTR] = stored
-    return ds
+    return _current_names(ds, path)

@@ -28,7 +28,8 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
     first), or an explicit state ``x0``, ``v0``.  The run is done in the
     centre-of-mass frame (the removed mean velocity is the attribute
     ``com_velocity_removed``), so that ``T`` measures the random motion.
-    Recorded at the physical times ``record_t`` (within ``[0, t_end]``):
+    Recorded at the physical times ``record_t`` (within ``[0, t_end]``; the
+    coordinate ``physical_time``):
 
     * ``T``: the mass-weighted mean square velocity per unit mass of all
       grains, ``sum_c m_c v_c^2 / n`` (``T = <v^2>`` as in the main engine);
@@ -86,7 +87,7 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
     final = rows.pop()
 
     def var(data, long_name, dtype=float):
-        return ("t", np.asarray(data, dtype=dtype), {"long_name": long_name, "units": "1"})
+        return ("physical_time", np.asarray(data, dtype=dtype), {"long_name": long_name, "units": "1"})
 
     ds = xr.Dataset(
         {
@@ -97,11 +98,14 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
             "momentum": var([r[3] for r in rows], "total momentum in the centre-of-mass frame (0 up to round-off)"),
             "abs_momentum": var([r[4] for r in rows], "sum_c m_c |v_c| (the scale of the momentum's round-off)"),
         },
-        coords={"t": ("t", record_t, {"long_name": "physical time since the start", "units": "1"})},
+        # not "t": netCDF names are case-insensitive to CF, and "T" is the temperature
+        coords={"physical_time": ("physical_time", record_t, {"long_name": "physical time t since the start", "units": "1"})},
     )
     ds.attrs.update({
+        "Conventions": "CF-1.10",
         "title": "Ballistic aggregation (sticky gas) on a ring",
         "source": f"granular-gas {__version__}",
+        "history": "granular_gas.sticky.simulate_sticky with the parameters in these attributes",
         "n": n, "length": float(length), "seed": int(seed), "t_end": float(t_end), "v_max": float(v_max),
         "boundary": boundary, "com_velocity_removed": com,
         "merges": int(si[S.S_MERGES]), "final_clusters": final[1], "final_T": final[0], "final_t": float(sf[S.S_T]),

@@ -18,7 +18,7 @@ from ..collapse import (  # noqa: F401 (re-exported)
 
 def detect_in_run(run, **kw):
     """:func:`detect_slow_collapse` on a run's records, given as a mapping with
-    ``tau``, ``ln_T``, ``ln_t`` (or ``t``), optionally ``zero_time_collisions``,
+    ``tau``, ``ln_T``, ``ln_physical_time`` (or ``physical_time``), optionally ``zero_time_collisions``,
     and ``attrs`` with ``n``, ``length``, ``v_max``, ``init`` (an
     ``xarray.Dataset`` from :func:`granular_gas.simulate` qualifies)."""
 
@@ -29,9 +29,9 @@ def detect_in_run(run, **kw):
             return None
 
     attrs = run.attrs
-    ln_t = get("ln_t")
+    ln_t = get("ln_physical_time")
     return detect_slow_collapse(
-        get("tau"), get("ln_T"), t=get("t") if ln_t is None else None, ln_t=ln_t,
+        get("tau"), get("ln_T"), t=get("physical_time") if ln_t is None else None, ln_t=ln_t,
         n=int(attrs["n"]), length=float(attrs["length"]), v_max=float(attrs.get("v_max", 1.0)),
         init=str(attrs.get("init", "uniform")), zero_time=get("zero_time_collisions"), **kw)
 

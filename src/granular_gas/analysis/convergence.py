@@ -37,7 +37,7 @@ def _kurtosis_at(r, tau):
 
 def ln_T_at_time(r, ln_t):
     """ln(T/T0) of a run at physical time exp(ln_t), interpolated in ln t on its record (NaN outside it)."""
-    x, y = r["ln_t"].values, r["ln_T"].values - r["ln_T"].values[0]
+    x, y = r["ln_physical_time"].values, r["ln_T"].values - r["ln_T"].values[0]
     ok = np.isfinite(x) & np.isfinite(y)
     x, y = x[ok], y[ok]
     if x.size < 2 or not (x[0] <= ln_t <= x[-1]):

@@ -33,21 +33,21 @@ def temperature_series(paths):
     longest = max(runs, key=lambda r: r.sizes.get("tau", 0))
     tau = longest["tau"].values
     seeds = np.array([int(r.attrs["seed"]) for r in runs])
-    ln_t = np.full((len(runs), tau.size), np.nan)
+    ln_temp = np.full((len(runs), tau.size), np.nan)
     ln_time = np.full((len(runs), tau.size), np.nan)
     for k, r in enumerate(runs):
         m = r.sizes["tau"]
         if not np.array_equal(r["tau"].values, tau[:m]):
             raise ValueError(f"runs of one point must share their tau grid; {paths[k]} differs")
-        ln_t[k, :m] = r["ln_T"].values
-        ln_time[k, :m] = r["ln_t"].values
-    count = np.sum(np.isfinite(ln_t), axis=0)
+        ln_temp[k, :m] = r["ln_T"].values
+        ln_time[k, :m] = r["ln_physical_time"].values
+    count = np.sum(np.isfinite(ln_temp), axis=0)
     ok = count > 0
     mean = np.full(tau.size, np.nan)
-    mean[ok] = np.nanmean(ln_t[:, ok], axis=0)
+    mean[ok] = np.nanmean(ln_temp[:, ok], axis=0)
     multi = count > 1
-    sd = _sd(ln_t, multi)
-    rel = np.exp(ln_t - ln_t[:, :1])  # T/T0 per seed
+    sd = _sd(ln_temp, multi)
+    rel = np.exp(ln_temp - ln_temp[:, :1])  # T/T0 per seed
     ref = runs[0]
     engine = np.array([float(r.attrs.get("collapse_tau", np.nan)) for r in runs])
     slow = [slow_onset(r) for r in runs]
@@ -59,8 +59,8 @@ def temperature_series(paths):
     collapsed = np.isfinite(onset).astype(np.int64)
     ds = xr.Dataset(
         {
-            "ln_T_seed": (("seed", "tau"), ln_t, {"long_name": "ln T per seed (missing past the run's end)", "units": "1"}),
-            "ln_t_seed": (("seed", "tau"), ln_time, {"long_name": "ln of physical time per seed", "units": "1"}),
+            "ln_T_seed": (("seed", "tau"), ln_temp, {"long_name": "ln T per seed (missing past the run's end)", "units": "1"}),
+            "ln_physical_time_seed": (("seed", "tau"), ln_time, {"long_name": "ln of physical time per seed", "units": "1"}),
             "ln_T_mean": ("tau", mean, {"long_name": "mean over seeds of ln T", "units": "1"}),
             "ln_T_sd": ("tau", sd, {"long_name": "standard deviation over seeds of ln T", "units": "1"}),
             "T_rel_mean": ("tau", np.nanmean(rel, axis=0), {"long_name": "mean over seeds of T/T0", "units": "1"}),
@@ -80,6 +80,11 @@ def temperature_series(paths):
             "seed": ("seed", seeds, {"long_name": "random seed", "units": "1"}),
         },
     )
+    ds.attrs.update({
+        "Conventions": "CF-1.10",
+        "title": "Temperature series of one (n, alpha) of a granular gas over its seeds",
+        "history": "granular_gas.analysis.ensemble.temperature_series of the runs in the attribute 'runs'",
+    })
     for key in ("n", "length", "alpha", "wall_alpha", "boundary", "init", "regularization", "t_c", "delta", "tau_end"):
         ds.attrs[key] = ref.attrs[key]
     ds.attrs["parameters_json"] = ref.attrs["parameters_json"]

@@ -50,7 +50,7 @@ def run_curve(run):
     """(s, ln T/T0, tau) of an engine run, with its final state appended when the
     run went on past its last record (a run ending at t_end)."""
     omega0 = initial_collision_frequency(run.attrs)
-    t = np.asarray(run["t"].values, float)
+    t = np.asarray(run["physical_time"].values, float)
     ln_t = np.asarray(run["ln_T"].values, float)
     tau = np.asarray(run["tau"].values, float)
     ln_t0 = ln_t[0]

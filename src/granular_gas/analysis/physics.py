@@ -98,7 +98,7 @@ def haff_physical_time(series, runs):
     tau = series["tau"].values
     rows = []
     for r in runs:
-        t = r["t"].values
+        t = r["physical_time"].values
         ln_temp = r["ln_T"].values - r["ln_T"].values[0]
         omega0 = initial_collision_frequency(r.attrs)
         haff = -2.0 * np.log1p(0.5 * two_gamma * omega0 * t)
@@ -114,7 +114,7 @@ def late_exponent(runs, decades=1.0):
     and the range used (in initial collision times 1/omega0, seed average)."""
     betas, lo, hi = [], [], []
     for r in runs:
-        t = r["t"].values
+        t = r["physical_time"].values
         if t.size < 3 or not np.isfinite(t[-1]):
             continue
         s = t * initial_collision_frequency(r.attrs)

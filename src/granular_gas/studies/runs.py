@@ -14,7 +14,7 @@ def run_row(r):
     a = r.attrs
     tau = float(r["snapshot_tau"].values[-1]) if "snapshot_tau" in r.coords else float(a["final_tau"])
     # physical time of the snapshot from the temperature record (exact at a record point)
-    ln_t = float(np.interp(tau, r["tau"].values, r["ln_t"].values)) if "tau" in r.coords else float(a["final_ln_t"])
+    ln_t = float(np.interp(tau, r["tau"].values, r["ln_physical_time"].values)) if "tau" in r.coords else float(a["final_ln_t"])
     # the collapse the regularisation passes: the engine's onset, or where the physical clock stalled
     slow_tau, slow_t = slow_onset(r)
     onsets = [(float(a["collapse_tau"]), float(a["collapse_ln_t"]))] if a["collapse_detected"] else []
