@@ -3,6 +3,7 @@ a run that stops early says what it could not record, --help gives every
 default, and run files say which software made them."""
 
 import re
+import shlex
 import subprocess
 import sys
 import warnings
@@ -36,12 +37,17 @@ def test_the_readme_python_example_reaches_its_tau_without_a_collapse(tmp_path, 
 
 def test_the_readme_cli_example_reaches_its_tau(tmp_path):
     block = next(b for b in readme_block("bash") if "granular-gas simulate --n" in b)
-    args = block.replace("\\\n", " ").split()[1:]
-    proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", *args], cwd=tmp_path, capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, proc.stderr
+    # each command of the block in turn (continued lines joined, comments dropped): simulate, then show
+    commands = [shlex.split(line, comments=True) for line in block.replace("\\\n", " ").splitlines() if line.strip()]
+    assert [argv[:2] for argv in commands] == [["granular-gas", "simulate"], ["granular-gas", "show"]]
+    for argv in commands:
+        proc = subprocess.run([sys.executable, "-m", "granular_gas.cli", *argv[1:]], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, f"{' '.join(argv)}: {proc.stderr}"
+        assert "warning" not in proc.stderr.lower()
     ds = gg.open_run(tmp_path / "run.nc")
     assert ds.attrs["status"] == "tau_end" and ds.attrs["slow_collapse_detected"] == 0
-    assert "warning" not in proc.stderr.lower()
+    assert f"tau_end: {ds.attrs['status_message']}" in proc.stdout  # what show printed
+    assert (tmp_path / "lnT.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_a_run_that_stops_early_warns_and_names_what_is_missing():

@@ -1,4 +1,4 @@
-"""Command line: ``granular-gas simulate ... --out run.nc``.
+"""Command line: ``granular-gas simulate ... --out run.nc`` and ``granular-gas show run.nc [--plot lnT.png]``.
 
 Bad parameters, and an output path that cannot be written, are reported
 (naming the parameter and its range) before any work and nothing is written;
@@ -6,6 +6,8 @@ the exit status is then 2.  Ctrl-C (SIGINT) and SIGTERM stop the command
 without writing anything (exit status 130 and 143); during the write they
 leave the old file as it was and no temporary file (see
 :mod:`granular_gas.atomic`).  A failed write (disk full) exits with status 1.
+``show`` exits with status 2 for a missing file, one that is not a run file,
+or a plot of a file without temperature records (nothing is printed then).
 """
 
 from __future__ import annotations
@@ -110,11 +112,61 @@ def _simulate_parser(sub):
     return p
 
 
+def _show_parser(sub):
+    p = sub.add_parser(
+        "show",
+        help="print a run file's parameters, status, collapse and metrics",
+        description="Print what a run file of 'granular-gas simulate' says about its run: parameters, status, "
+        "the engine's and the clock's collapse onsets, and metrics (events, tau reached, T at the end, timings).",
+    )
+    p.add_argument("file", help="a run file (netCDF, written by granular-gas simulate)")
+    p.add_argument("--plot", metavar="OUT.png", help="also draw ln T(tau) of its temperature records into this image (png, pdf, svg, ...)")
+    return p
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="granular-gas", description="Free cooling of a one-dimensional granular gas.")
     sub = parser.add_subparsers(dest="command", required=True)
     _simulate_parser(sub)
+    _show_parser(sub)
     return parser
+
+
+def _show(args):
+    from . import show
+
+    if args.plot is not None:
+        if show.plot_format(args.plot) is None:
+            report(f"granular-gas: error: plot must name an image file whose suffix matplotlib writes (.png, .pdf, .svg, ...); got {args.plot!r}")
+            return 2
+        try:
+            check_target(args.plot, "plot")
+        except TargetError as err:
+            report(f"granular-gas: error: {err}")
+            return 2
+    try:
+        ds, notes = show.load(args.file)
+    except show.NotARunFile as err:
+        report(f"granular-gas: error: {err}")
+        return 2
+    if args.plot is not None and not show.has_temperature_records(ds):
+        report(f"granular-gas: error: cannot plot ln T(tau): {args.file!r} has no temperature records "
+               "(it was simulated without --record-tau); nothing drawn")
+        return 2
+    for note in notes:
+        report(f"granular-gas: note: {note}")
+    try:
+        print("\n".join(show.summary(ds, args.file)), flush=True)
+    except BrokenPipeError:  # `granular-gas show run.nc | head`
+        return 0
+    if args.plot is not None:
+        try:
+            show.plot(ds, args.file, args.plot)
+        except OSError as err:
+            report(f"granular-gas: error: could not write {args.plot!r} ({err}); nothing was written")
+            return 1
+        report(f"granular-gas: drew ln T(tau) into {args.plot}")
+    return 0
 
 
 def _parameters(args):
@@ -184,6 +236,8 @@ def _grid_values_attached(argv):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(_grid_values_attached(argv))
+    if args.command == "show":
+        return _show(args)
     if args.command != "simulate":
         return 2
     previous = signal.signal(signal.SIGTERM, _terminate)
