@@ -11,13 +11,6 @@ from ..output import open_run
 from .collapse import slow_onset
 
 
-def _sd(values, columns):
-    """Standard deviation over seeds (rows) where ``columns`` has two or more seeds, else 0."""
-    out = np.zeros(values.shape[1])
-    out[columns] = np.nanstd(values[:, columns], axis=0, ddof=1)
-    return out
-
-
 def temperature_series(paths):
     """Per-seed and ensemble statistics of ln T(tau) for runs that differ only by seed
     (``paths``: run files, or run Datasets already open).
@@ -30,24 +23,23 @@ def temperature_series(paths):
     paths = [f"seed {int(p.attrs['seed'])}" if isinstance(p, xr.Dataset) else str(p) for p in paths]
     if not runs:
         raise ValueError("temperature_series needs at least one run")
-    longest = max(runs, key=lambda r: r.sizes.get("tau", 0))
-    tau = longest["tau"].values
+    tau = max(runs, key=lambda r: r.sizes.get("tau", 0))["tau"].values
+    for r, path in zip(runs, paths):
+        if not np.array_equal(r["tau"].values, tau[: r.sizes["tau"]]):
+            raise ValueError(f"runs of one point must share their tau grid; {path} differs")
     seeds = np.array([int(r.attrs["seed"]) for r in runs])
-    ln_temp = np.full((len(runs), tau.size), np.nan)
-    ln_time = np.full((len(runs), tau.size), np.nan)
-    for k, r in enumerate(runs):
-        m = r.sizes["tau"]
-        if not np.array_equal(r["tau"].values, tau[:m]):
-            raise ValueError(f"runs of one point must share their tau grid; {paths[k]} differs")
-        ln_temp[k, :m] = r["ln_T"].values
-        ln_time[k, :m] = r["ln_physical_time"].values
-    count = np.sum(np.isfinite(ln_temp), axis=0)
-    ok = count > 0
-    mean = np.full(tau.size, np.nan)
-    mean[ok] = np.nanmean(ln_temp[:, ok], axis=0)
-    multi = count > 1
-    sd = _sd(ln_temp, multi)
-    rel = np.exp(ln_temp - ln_temp[:, :1])  # T/T0 per seed
+    # the ensemble: one row per seed on the longest grid, missing past a run's end
+    per_seed = xr.concat([r[["ln_T", "ln_physical_time"]].reindex(tau=tau) for r in runs], dim="seed", join="override")
+    ln_temp = per_seed["ln_T"]
+    multi = ln_temp.count("seed") > 1
+
+    def over_seeds(x):
+        """Mean and sd over the seeds that reached each tau (the sd 0 where only one did)."""
+        return x.mean("seed").values, x.std("seed", ddof=1).where(multi, 0.0).values
+
+    mean, sd = over_seeds(ln_temp)
+    rel_mean, rel_sd = over_seeds(np.exp(ln_temp - ln_temp.isel(tau=0)))  # T/T0 per seed
+    count = ln_temp.count("seed").values
     ref = runs[0]
     engine = np.array([float(r.attrs.get("collapse_tau", np.nan)) for r in runs])
     slow = [slow_onset(r) for r in runs]
@@ -59,12 +51,12 @@ def temperature_series(paths):
     collapsed = np.isfinite(onset).astype(np.int64)
     ds = xr.Dataset(
         {
-            "ln_T_seed": (("seed", "tau"), ln_temp, {"long_name": "ln T per seed (missing past the run's end)", "units": "1"}),
-            "ln_physical_time_seed": (("seed", "tau"), ln_time, {"long_name": "ln of physical time per seed", "units": "1"}),
+            "ln_T_seed": (("seed", "tau"), ln_temp.values, {"long_name": "ln T per seed (missing past the run's end)", "units": "1"}),
+            "ln_physical_time_seed": (("seed", "tau"), per_seed["ln_physical_time"].values, {"long_name": "ln of physical time per seed", "units": "1"}),
             "ln_T_mean": ("tau", mean, {"long_name": "mean over seeds of ln T", "units": "1"}),
             "ln_T_sd": ("tau", sd, {"long_name": "standard deviation over seeds of ln T", "units": "1"}),
-            "T_rel_mean": ("tau", np.nanmean(rel, axis=0), {"long_name": "mean over seeds of T/T0", "units": "1"}),
-            "T_rel_sd": ("tau", _sd(rel, multi), {"long_name": "standard deviation over seeds of T/T0", "units": "1"}),
+            "T_rel_mean": ("tau", rel_mean, {"long_name": "mean over seeds of T/T0", "units": "1"}),
+            "T_rel_sd": ("tau", rel_sd, {"long_name": "standard deviation over seeds of T/T0", "units": "1"}),
             "count": ("tau", count.astype(np.int64), {"long_name": "seeds whose run reached tau", "units": "1"}),
             "collapsed": ("seed", collapsed, {"long_name": "1 if the run collapsed (detected by the engine or by a stalled clock)", "units": "1"}),
             "collapse_tau": ("seed", onset, {"long_name": "tau of the collapse onset, the earlier of the engine's and the stalled clock's (missing: none)", "units": "1"}),
