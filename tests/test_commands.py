@@ -64,16 +64,16 @@ CHECKS = [
     (r"^(\.venv/bin/)?snakemake( .*)?$", "plan"),
     (r"^SNAKEMAKE_OUTPUT_CACHE=\S+ snakemake( .*)?$", "plan"),
     (r"^granular-gas \S+ --help$", "run"),
-    (r"^granular-gas simulate .* --out run\.nc$", "run"),
+    (r"^granular-gas (simulate .* --out run\.nc|show run\.nc( .*)?)$", "engine-block"),
     (r"^python -m pytest( .*)?$", "collect"),
     (r"^python bench/\S+\.py$", "help"),
     (r"^profiles/slurm/local-cluster\.sh start\|status\|stop$", "cluster-status"),
 ]
 # setup: what .ci/run does on a fresh machine (tests/test_readme.py checks it runs
 # the README's line); placeholder: a pattern the page fills in with a file name.
-NOT_RUN_HERE = {"setup", "placeholder", "report", "scene"}
-# kinds run for real by another test, which must show the command it runs
-ELSEWHERE = {"report": "test_report.py", "scene": "test_adding_a_scene.py"}
+NOT_RUN_HERE = {"setup", "placeholder", "report", "scene", "engine-block"}
+# kinds run for real by another test
+ELSEWHERE = {"report": "test_report.py", "scene": "test_adding_a_scene.py", "engine-block": "test_examples.py"}
 
 
 def how(cmd):
@@ -92,12 +92,17 @@ def test_every_command_of_the_pages_has_a_check():
 
 def test_the_commands_run_elsewhere_are_run_by_their_tests():
     import test_adding_a_scene
+    import test_examples
 
+    engine_block = next(b for b in test_examples.readme_block("bash") if "granular-gas simulate --n" in b)
     for page, cmd in page_commands():
         if how(cmd) == "report":  # tests/test_report.py builds the quick run's report
             assert '"--report"' in (ROOT / "tests" / ELSEWHERE["report"]).read_text(), (page, cmd)
         elif how(cmd) == "scene":  # the scene fixture runs each of the page's quick-preset commands
             assert cmd in test_adding_a_scene.page_commands(), (page, cmd)
+        elif how(cmd) == "engine-block":  # test_examples runs the README's engine block, command by command
+            block = [" ".join(line.split("#")[0].split()) for line in engine_block.replace("\\\n", " ").splitlines()]
+            assert any(line.startswith(cmd) for line in block), (page, cmd, block)
 
 
 def plan_key(cmd):
