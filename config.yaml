@@ -185,15 +185,17 @@ figures:
 
 # -- how far to trust each number, and what it costs ---------------------------
 calibration:
-  # the whole Haff estimator on independent replicate ensembles (seeds shared
-  # by no point or replicate): is each reported se the scatter it claims?
-  replicates: 100
-  seeds: 4                         # per (n, alpha) point of one replicate
-  n: [300, 1000, 3000]
-  alpha: [0.7, 0.9, 0.95]
-  haff_times: 3
-  points: 121
-  init: uniform
+  # the fitted ensemble's own estimator (its seed count, record grid and fit
+  # window) at published points spread over n and alpha, on independent
+  # replicates (seed stream calibration/<ensemble>, shared with no run): the
+  # scatter of 2 gamma over them is what each quoted se must be (relative
+  # error of each ratio ~ 1/sqrt(2(R - 1)): under 5 % from R = 202).  The variance
+  # model is fitted to that scatter and the haff study quotes its errors from
+  # it.  The costly points (n = 10^5 at alpha = 0.98, n = 10^6) are added by
+  # workflow/presets/checks.yaml.
+  replicates: 220
+  haff_times: 1.5                  # the replicate runs end here, past the fit window (the first e-fold: 1/k Haff times)
+  points: [[1000, 0.6], [1000, 0.9], [1000, 0.98], [3000, 0.8], [10000, 0.6], [10000, 0.9], [10000, 0.98], [100000, 0.6], [100000, 0.9]]
 
 stiff:
   # one case per variation x boundary x regularisation, each a single run that

@@ -203,6 +203,145 @@ def test_calibration_real_runs_small():
     assert 0.7 < row["ratio"] < 1.4
 
 
+# -- calibration at published points: replicate scatter, the fitted model, the ratios ----------
+
+
+def test_scatter_error_is_that_of_an_sd_and_covers():
+    rng = np.random.default_rng(41)
+    R = 60
+    # normal values: the relative error of an sd is 1/sqrt(2(R-1)); and the interval sd +- 2 se covers sigma ~95 %
+    for draw, heavier in ((lambda: rng.normal(0.0, 2.0, R), False), (lambda: rng.laplace(0.0, 2.0 / math.sqrt(2), R), True)):
+        covered, normal_covered, rel = [], [], []
+        for _ in range(600):
+            s = C.scatter(draw())
+            covered.append(abs(s["sd"] - 2.0) <= 2 * s["sd_rel_se"] * s["sd"])
+            normal_covered.append(abs(s["sd"] - 2.0) <= 2 * s["sd"] / math.sqrt(2 * (R - 1)))
+            rel.append(s["sd_rel_se"])
+        # heavy tails: the sample kurtosis of 60 values is itself low on average, so the cover is a little short,
+        # but far better than the normal-theory error's
+        assert (0.85 if heavier else 0.90) < np.mean(covered) < 0.985, (heavier, np.mean(covered))
+        if heavier:
+            assert np.mean(normal_covered) < np.mean(covered) - 0.08
+        normal = 1 / math.sqrt(2 * (R - 1))
+        if heavier:  # Laplace: kurtosis 6, relative error ~ sqrt(5/(4R)), 1.4 times the normal one
+            assert np.median(rel) > 1.25 * normal
+        else:
+            assert np.median(rel) == pytest.approx(normal, rel=0.1)
+    assert math.isnan(C.scatter([1.0, 2.0])["sd"])
+
+
+def synthetic_replicates(rng, points, R, A=A_TRUE, p=3.0, q=1.0, factor=None):
+    """R replicate estimates per (n, alpha, S): each the mean of S seeds' slopes with
+    per-seed sd sqrt(A c^p n^-q) (times factor[(n, alpha)] where given)."""
+    rows = []
+    for n, alpha, S in points:
+        c = 1 - alpha * alpha
+        sd1 = math.sqrt(A * c**p / n) * (factor or {}).get((n, alpha), 1.0)
+        slopes = k_true(c) * c + rng.normal(0.0, sd1, (R, S))
+        for r in range(R):
+            rows.append({"n": n, "alpha": alpha, "seeds": S, "replicate": r, "two_gamma": slopes[r].mean(),
+                         "se_sample": slopes[r].std(ddof=1) / math.sqrt(S)})
+    return pd.DataFrame(rows)
+
+
+PUBLISHED = [(1000, 0.6, 12), (1000, 0.9, 12), (1000, 0.98, 12), (3000, 0.8, 4), (10000, 0.6, 3), (10000, 0.9, 3),
+             (10000, 0.98, 3), (100000, 0.6, 3), (100000, 0.9, 3)]
+
+
+def test_scatter_model_recovers_the_planted_model_and_ratios_near_one():
+    rng = np.random.default_rng(12)
+    pts = C.point_scatter(synthetic_replicates(rng, PUBLISHED, R=220))
+    assert (pts["replicates"] == 220).all() and pts["seeds"].tolist() == [S for _, _, S in PUBLISHED]
+    m = E.fit_scatter_model(pts)
+    assert abs(m["ln_A"] - math.log(A_TRUE)) < 3 * m["ln_A_se"]
+    assert abs(m["c_exponent"] - 3.0) < 3 * m["c_exponent_se"] and m["c_exponent_se"] < 0.05
+    assert abs(m["n_exponent"] - 1.0) < 3 * m["n_exponent_se"] and m["n_exponent_se"] < 0.03
+    assert m["chi2_per_dof"] < 2.5
+    t = C.calibration_ratios(pts, m)
+    # ratio se = ratio * relative error of the scatter (~1/sqrt(2 * 219) = 4.8 %)
+    np.testing.assert_allclose(t["ratio_se"] / t["ratio"], t["sd_rel_se"])
+    assert (t["sd_rel_se"] < 0.06).all()
+    assert (np.abs(t["ratio"] - 1) < 3.5 * t["ratio_se"]).all() and (np.abs(t["ratio_loo"] - 1) < 0.25).all()
+    # the per-replicate own-seed se with 3 seeds is biased low (E[s] = 0.886 sigma for 3 values)
+    three = t[t["seeds"] == 3]
+    assert three["ratio_own_seeds"].mean() == pytest.approx(0.886, abs=0.05)
+
+
+def test_a_quoted_model_too_large_shows_its_ratio():
+    # the audit's case: the true scatter is 0.845 of what the quoted model says; the ratio says 1/0.845
+    rng = np.random.default_rng(13)
+    pts = C.point_scatter(synthetic_replicates(rng, PUBLISHED, R=220, A=A_TRUE * 0.845**2))
+    quoted = {"ln_A": math.log(A_TRUE), "c_exponent": 3.0, "n_exponent": 1.0, "cov": np.zeros((3, 3)).tolist()}
+    t = C.calibration_ratios(pts, quoted)
+    w = 1 / t["ratio_se"] ** 2
+    mean = float(np.sum(w * t["ratio"]) / np.sum(w))
+    assert mean == pytest.approx(1 / 0.845, abs=3 / math.sqrt(np.sum(w)))
+    assert not ((t["ratio"] > 0.9) & (t["ratio"] < 1.1)).any() or mean > 1.1
+
+
+def test_leave_one_out_sees_a_point_the_model_does_not_fit():
+    rng = np.random.default_rng(14)
+    bad = (10000, 0.98)
+    pts = C.point_scatter(synthetic_replicates(rng, PUBLISHED, R=220, factor={bad: 1.4}))
+    m = E.fit_scatter_model(pts)
+    t = C.calibration_ratios(pts, m).set_index(["n", "alpha"])
+    # fitted, the outlier pulls the model towards it; predicted from the others, it is 1/1.4 off
+    assert t.loc[bad, "ratio_loo"] == pytest.approx(1 / 1.4, abs=0.12)
+    assert t.loc[bad, "ratio_loo"] < t.loc[bad, "ratio"] < 1.0
+    assert m["chi2_per_dof"] > 2.0
+
+
+def test_a_variance_model_survives_its_table_row():
+    rng = np.random.default_rng(15)
+    m = E.fit_scatter_model(C.point_scatter(synthetic_replicates(rng, PUBLISHED[:5], R=30)), n_exponent=1.0)
+    back = E.model_from_row(pd.DataFrame([E.model_row(m)]))
+    for n, alpha in ((1000, 0.9), (10**6, 0.7)):
+        assert E.model_sd_one(back, n, alpha) == pytest.approx(E.model_sd_one(m, n, alpha), rel=1e-12)
+    assert back["n_exponent"] == 1.0 and back["n_exponent_se"] == 0.0
+
+
+# -- k_alpha(n): a 1/n term and each n against the largest ---------------------------------------
+
+
+def small_n_table(d, se=3e-4, noise=None, ns=(1000, 3000, 10000, 30000, 100000), alphas=(0.6, 0.9, 0.98)):
+    rows = []
+    for n in ns:
+        for alpha in alphas:
+            c = 1 - alpha**2
+            k = k_true(c) + d * 1000 / n + (noise.normal(0, se) if noise is not None else 0.0)
+            rows.append({"n": n, "alpha": alpha, "one_minus_alpha2": c, "k_alpha": k, "k_alpha_se": se})
+    return pd.DataFrame(rows)
+
+
+def test_small_n_model_recovers_a_planted_one_over_n_term_exactly():
+    per, pooled = K.k_small_n(small_n_table(0.002))
+    np.testing.assert_allclose(per["d"], 0.002, atol=1e-12)
+    np.testing.assert_allclose(per["k_inf"], k_true(1 - per["alpha"] ** 2), atol=1e-12)
+    assert pooled["d"] == pytest.approx(0.002, abs=1e-12) and pooled["chi2_per_dof"] == pytest.approx(0.0, abs=1e-12)
+    assert per["n_ref"].eq(1000).all() and not per["rejected"].any()
+    vs = K.k_vs_largest(small_n_table(0.002)).query("alpha == 'pooled'").set_index("n")
+    assert vs.loc[1000, "diff"] == pytest.approx(0.002 * (1 - 1000 / 100000), abs=1e-12)
+    assert vs.loc[1000, "diff_se"] == pytest.approx(3e-4 * math.sqrt(2) / math.sqrt(3))
+
+
+def test_small_n_model_on_noise_covers_and_sees_the_effect():
+    rng = np.random.default_rng(16)
+    found, zs = [], []
+    for _ in range(200):
+        per, pooled = K.k_small_n(small_n_table(0.002, noise=rng))
+        found.append(pooled["z"] > 2)
+        zs.append((pooled["d"] - 0.002) / pooled["d_se"])
+    assert 0.85 < np.mean(np.abs(zs) < 1.96) < 0.99   # its error covers the truth ~95 %
+    assert np.mean(found) > 0.8                         # an effect of ~5 se is seen
+    # no effect planted: seen (falsely) in about 2.5 % of the cases only
+    false = [K.k_small_n(small_n_table(0.0, noise=rng))[1]["z"] > 2 for _ in range(200)]
+    assert np.mean(false) < 0.08
+    # a straight line in log10 n would call a 1/n step one decade wide a slope: the 1/n model fits it
+    per, pooled = K.k_small_n(small_n_table(0.002, se=1e-5))
+    growth, _ = K.k_growth(small_n_table(0.002, se=1e-5))
+    assert (growth["chi2_per_dof"] > 10).all() and pooled["chi2_per_dof"] < 1e-6
+
+
 # -- velocity moments -------------------------------------------------------------------
 
 

@@ -406,31 +406,86 @@ def test_one_seed_reports_no_error_bar():
     assert m == -4.42 and math.isnan(se)
 
 
-def test_calibration_scene_runs_the_whole_estimator_on_replicates():
+CALIBRATION_RUNS = {"boundary": "walls", "init": "uniform", "length_per_grain": 1.0, "grains_per_point": 600, "min_seeds": 2,
+                    "haff_times": 3, "regularization": "none", "record": {"temperature": {"points": 121}}, "seed_stream": "haff"}
+
+
+def test_calibration_scene_replicates_published_points_on_fresh_seeds():
+    from granular_gas.analysis.errors import model_from_row, model_sd_one
+    from granular_gas.studies import calibration
+    from granular_gas.workflow import run_parameters, seeds_for, stream_seed
+
+    points = [[100, 0.8], [200, 0.9], [300, 0.95]]
+    tables = calibration.compute({}, ensemble="haff", runs=CALIBRATION_RUNS, points=points, replicates=6, haff_times=1.5,
+                                 depth=(0.0, 1.0), collapse_margin=0.9, min_points=5)
+    t, numbers, model = tables["calibration"], tables["numbers"], tables["model"]
+    for n, alpha in points:
+        S = len(seeds_for(CALIBRATION_RUNS, n))  # the published point's seed count: 6, 3, 2
+        mine = numbers[(numbers["n"] == n) & (numbers["alpha"] == alpha)]
+        assert len(mine) == 6 and (mine["runs"] == S).all() and mine["two_gamma"].nunique() == 6
+        row = t[(t["n"] == n) & (t["alpha"] == alpha)].iloc[0]
+        np.testing.assert_allclose(row["sd"], mine["two_gamma"].std(ddof=1), rtol=1e-12)
+        np.testing.assert_allclose(row["ratio"], row["se_quoted"] / row["sd"], rtol=1e-12)
+        assert abs(row["mean"] / (1 - alpha**2) - 0.9) < 0.05  # k_alpha near kinetic theory's 0.9 (uniform start)
+        # the replicate runs: the published grid cut at 1.5 Haff times, on seeds no published run and no other replicate has
+        S_, kwargs = calibration.point_runs(CALIBRATION_RUNS, calibration.stream_name("haff"), n, alpha, 1.5)
+        published_grid = run_parameters(CALIBRATION_RUNS, n, alpha, 0)["record_tau"]
+        grid = kwargs(0, 0)["record_tau"]
+        assert S_ == S and grid == published_grid[: len(grid)] and grid[-1] <= 1.5 / (1 - alpha**2) * (1 + 1e-12) < published_grid[len(grid)]
+        seeds = {kwargs(r, s)["seed"] for r in range(6) for s in range(S)}
+        assert len(seeds) == 6 * S
+        assert not seeds & {stream_seed("haff", n, alpha, i) for i in range(10 * 6 * S)}
+    # the model the haff study quotes is the one fitted here: n has 3 values and alpha 3, so both exponents are free
+    m = model_from_row(model)
+    assert m["fixed"] == "none" and m["replicates"] == 6
+    np.testing.assert_allclose(t["se_quoted"], model_sd_one(m, t["n"].values, t["alpha"].values)[0] / np.sqrt(t["seeds"]), rtol=1e-12)
+    s = calibration.summarise(tables)
+    text = calibration.render(s)
+    assert "6 independent replicates" in text and text.count("| n = ") == 3
+    # the haff study quotes exactly these errors
+    series = haff_series([100, 200, 300], [0.8, 0.9, 0.95], noise=1e-3)
+    fits = haff.compute({"series": series, "calibration": model}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5,
+                        figure_n=100)
+    f, vm = fits["fits"], fits["variance_model"].iloc[0]
+    np.testing.assert_allclose(f["two_gamma_se"], model_sd_one(m, f["n"].values, f["alpha"].values)[0] / np.sqrt(f["seeds"]), rtol=1e-12)
+    assert bool(vm["calibrated"]) and np.isfinite(vm["own_sd_ratio"])
+    assert "fitted to the scatter of 2γ over 6 independent replicates" in haff.render(haff.summarise(fits))
+
+
+def test_haff_tables_and_states_a_planted_small_n_effect():
+    def tables(excess):
+        series = [temperature_series(haff_runs(n, a, range(3), k=K_UNIFORM + excess * 1000 / n, noise=1e-4, rng=np.random.default_rng(n)))
+                  for n in (1000, 3000, 10000, 100000) for a in (0.8, 0.9)]
+        return haff.compute({"series": series}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=1000)
+
+    t = tables(0.004)
+    small = t["k_small_n"].set_index(t["k_small_n"]["alpha"].astype(str))
+    assert small.loc["pooled", "d"] == pytest.approx(0.004, abs=5 * small.loc["pooled", "d_se_scaled"] + 1e-5)
+    vs = t["k_vs_largest"]
+    one = vs[(vs["alpha"].astype(str) == "0.9") & (vs["n"] == 1000)].iloc[0]
+    assert one["diff"] == pytest.approx(0.004 * (1 - 1000 / 100000), abs=5 * one["diff_se"] + 1e-5) and one["n_max"] == 100000
+    text = haff.render(haff.summarise(t))
+    assert "k_α is larger at n = 1,000 than as n → ∞ by 0.004" in text and "| pooled (one d) |" in text
+    text = haff.render(haff.summarise(tables(0.0)))
+    assert "no finite-n effect resolved" in text and "Is k_α different at small n?" in text
+
+
+def test_calibration_options_refuse_what_the_scene_cannot_replicate():
     from granular_gas.studies import calibration
 
-    tables = calibration.compute({}, replicates=4, seeds=3, n=[100, 200], alpha=[0.8, 0.9], haff_times=2, points=41, init="uniform",
-                                 depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, stream="test")
-    t, numbers = tables["calibration"], tables["numbers"]
-    assert set(numbers["replicate"]) == {0, 1, 2, 3}
-    per = t[~t["quantity"].str.startswith("all ")]
-    assert len(per) >= 8 and (per["R"] == 4).all()
-    # each row is what its replicates' numbers say: mean, scatter, and the ratio mean(se) / scatter
-    for _, row in per.iterrows():
-        vals = numbers[numbers["quantity"] == row["quantity"]]
-        assert len(vals) == 4 and vals["value"].nunique() == 4  # independent replicates
-        np.testing.assert_allclose(row["mean"], vals["value"].mean(), rtol=1e-12)
-        np.testing.assert_allclose(row["sd"], vals["value"].std(ddof=1), rtol=1e-12)
-        np.testing.assert_allclose(row["ratio"], vals["se"].mean() / row["sd"], rtol=1e-12)
-    # the physics of the replicates: k_alpha = 2 gamma / (1 - alpha^2) near kinetic theory's 0.9 (uniform start)
-    two_gamma = numbers[numbers["kind"] == "two_gamma"].set_index(["replicate", "n", "alpha"])["value"]
-    k = numbers[numbers["kind"] == "k_alpha"].set_index(["replicate", "n", "alpha"])["value"]
-    alpha = k.index.get_level_values("alpha").to_numpy()
-    np.testing.assert_allclose(k.to_numpy(), two_gamma.loc[k.index].to_numpy() / (1 - alpha**2), rtol=1e-12)
-    for _, row in per[per["kind"] == "k_alpha"].iterrows():
-        assert abs(row["mean"] - 0.9) < 4 * row["sd"] / np.sqrt(4) + 0.01, row
-    s = calibration.summarise(tables)
-    assert s["replicates"] == 4 and "4 independent replicate ensembles" in calibration.render(s)
+    def config(**cal):
+        return {"calibration": {"replicates": 10, "haff_times": 1.5, "points": [[1000, 0.9]], **cal},
+                "haff_fit": {"ensemble": "haff", "depth": [0.0, 1.0], "collapse_margin": 0.9, "min_points": 5},
+                "ensembles": {"haff": {**CALIBRATION_RUNS, "n": [1000, 3000], "alpha": [0.8, 0.9]}}}
+
+    o = calibration.rule_options(config())
+    assert o["points"] == [[1000, 0.9]] and "n" not in o["runs"] and "alpha" not in o["runs"]
+    with pytest.raises(ValueError, match=r"calibration.points\[1\] = \[1000, 0.95\] is not a point"):
+        calibration.rule_options(config(points=[[1000, 0.9], [1000, 0.95]]))
+    with pytest.raises(ValueError, match=r"calibration.haff_times = 1.0 must be at least 1.2"):
+        calibration.rule_options(config(haff_times=1.0))
+    with pytest.raises(ValueError, match=r"at most ensembles.haff.haff_times = 3"):
+        calibration.rule_options(config(haff_times=4.0))
 
 
 def test_haff_with_one_n_has_no_growth_and_still_plots(tmp_path):

@@ -9,6 +9,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
 
@@ -60,7 +61,11 @@ def test_quick_preset_runs_end_to_end(done):
     assert sorted(model["n"]) == sorted(h["n"])  # one fit of k_alpha(alpha) per n
     calibration = pd.read_csv(done / "out" / "tables" / "error_calibration.csv")
     c = quick["calibration"]
-    assert (calibration["R"] == c["replicates"]).all() and calibration["ratio"].gt(0).all()
+    assert (calibration["replicates_run"] == c["replicates"]).all() and calibration["ratio"].gt(0).all()
+    assert sorted(map(tuple, calibration[["n", "alpha"]].values.tolist())) == sorted(map(tuple, c["points"]))
+    # the haff study quotes the calibration's model: its se at a calibration point is that point's se_quoted
+    q = calibration.merge(fits, on=["n", "alpha"], suffixes=("_cal", ""))
+    assert ((q["seeds"] != q["seeds_cal"]) | np.isclose(q["two_gamma_se"], q["se_quoted"], rtol=1e-9)).all()
     # every simulation job logged to its own file (jobs run in threads of one process: each
     # log must hold its own run's lines and no other's), and timings.json counts every run
     runs = sorted((done / "out" / "runs").rglob("*.nc"))

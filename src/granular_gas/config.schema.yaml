@@ -84,16 +84,17 @@ properties:
   calibration:
     type: object
     additionalProperties: false
-    required: [replicates, seeds, n, alpha, haff_times, points]
-    description: "The error-calibration scene: the Haff estimator repeated on independent replicate ensembles (tables/error_calibration.csv)."
+    required: [replicates, haff_times, points]
+    description: "The error-calibration scene: the fitted ensemble's own estimator repeated on independent replicates at published points (tables/error_calibration.csv); the variance model of the quoted errors is fitted to their scatter (tables/variance_calibration.csv)."
     properties:
-      replicates: {type: integer, minimum: 3, description: "Independent replicate ensembles (at least 10 for a useful ratio: its relative error is about 1/sqrt(2(R-1)))."}
-      seeds: {type: integer, minimum: 2, description: Seeds per (n, alpha) point of one replicate.}
-      n: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 2}, description: Numbers of grains (L = n).}
-      alpha: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, description: Restitution coefficients.}
-      haff_times: {type: number, exclusiveMinimum: 0, description: "Run length in Haff times 1/(1 - alpha^2)."}
-      points: {type: integer, minimum: 10, description: Temperature records per run.}
-      init: {enum: [uniform, gaussian], default: uniform, description: Initial velocity distribution.}
+      replicates: {type: integer, minimum: 3, description: "Independent replicates per point (the relative error of each ratio is about 1/sqrt(2(R-1)): 201 for 5 %)."}
+      haff_times: {type: number, exclusiveMinimum: 0, description: "Length of the replicate runs in Haff times 1/(1 - alpha^2): their record grid is the fitted ensemble's, cut here (at most its haff_times, at least 1.2 * haff_fit.depth[1])."}
+      points:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        description: "[n, alpha] pairs, each a point of the fitted ensemble (haff_fit.ensemble); its seed count per replicate is that point's."
+        items: {type: array, minItems: 2, maxItems: 2, prefixItems: [{type: integer, minimum: 2}, {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}]}
 
   haff_fit:
     type: object

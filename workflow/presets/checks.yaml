@@ -8,6 +8,12 @@
 # --configfile keeps only the last); there the later file wins, and after
 # quick.yaml this preset is refused (its alpha is not in quick's late scene).
 publish: false                     # the README's block comes from the default run
+calibration:
+  # the default's calibration points and the costly ones (n = 10^5 at
+  # alpha = 0.98, n = 10^6 at alpha = 0.6): about 2e9 more collisions; the
+  # calibration reruns as a whole (and the haff study with it)
+  points: [[1000, 0.6], [1000, 0.9], [1000, 0.98], [3000, 0.8], [10000, 0.6], [10000, 0.9], [10000, 0.98], [100000, 0.6], [100000, 0.9],
+           [100000, 0.98], [1000000, 0.6]]
 beyond:
   late:
     # the late-time exponent at a smaller velocity cutoff, paired by seed

@@ -40,7 +40,7 @@ figures:
   temperature: {n: 1000}
 stiff:
   budget: {max_events: 2000000}
-calibration: {replicates: 12, n: [300, 1000]}
+calibration: {replicates: 12, points: [[300, 0.8], [300, 0.95], [1000, 0.9]]}
 resolution: {case: {n: 200, length: 2000.0}, tau_end: 300, snapshots: [150, 300], t_c: [1.0e-8, 1.0e-4], delta: [1.0e-4], seeds: 1}
 numerics:
   ledger: {tau_end: [10, 100, 1000]}

@@ -7,6 +7,7 @@
 rule haff:
     input:
         series=ensemble_series(config["haff_fit"]["ensemble"]),
+        calibration=tables_of("calibration")["model"],
         figure_series=ensemble_series(config["figures"]["temperature"]["ensemble"], config["figures"]["temperature"]["n"]),
     output:
         **table_outputs("haff"),
@@ -28,7 +29,7 @@ rule haff:
 
 
 rule calibration:
-    # an engine step: it runs its own replicate ensembles (kept in memory only)
+    # an engine step: it runs its own replicates of published points (kept in memory only)
     input:
         warm=ancient(rules.warm_up.output.flag),
     output:
@@ -38,12 +39,8 @@ rule calibration:
     params:
         step="compute",
         study="calibration",
-        options=dict(
-            **config["calibration"],
-            depth=config["haff_fit"]["depth"],
-            collapse_margin=config["haff_fit"]["collapse_margin"],
-            min_points=config["haff_fit"]["min_points"],
-        ),
+        # calibration.*, haff_fit.* and the fitted ensemble's run settings (not its n and alpha)
+        options=gs.module("calibration").rule_options(config),
         engine=ENGINE,
         code=gs.digest("calibration", "compute"),
     run:

@@ -26,6 +26,13 @@ a point is then ``sqrt(var_1(n, alpha) / S)``, independent of the noise of
 that point's own seeds, and ``chi2_per_dof`` of the log-variance fit says
 whether the model fits (about 1 if it does).
 
+Where the errors are quoted, the model is the calibration scene's
+(:func:`fit_scatter_model`): the same form fitted to the scatter of 2 gamma
+over independent replicates of the published points, each replicate the
+point's own estimator, so that the quoted se is what the estimate's scatter
+is (window choice and non-normal slopes included), not what the ensemble's
+few seeds per point suggest.
+
 Everything here takes numpy arrays, pandas DataFrames and plain values and
 returns the same; no file I/O.
 """
@@ -131,10 +138,45 @@ def fit_variance_model(table, n_exponent=None, c_exponent=None):
     if len(t) == 0:
         raise ValueError("fit_variance_model needs points with at least 2 seeds")
     dof = t["seeds"].values - 1.0
-    lc = np.log(t["one_minus_alpha2"].values.astype(float))
-    ln_n = np.log(t["n"].values.astype(float))
     y = np.log(t["sd_one"].values ** 2) - np.array([log_variance_bias(d) for d in dof])
     se = np.sqrt([log_variance_var(d) for d in dof])
+    model = _fit_log_variance(y, se, t["one_minus_alpha2"].values, t["n"].values, n_exponent, c_exponent)
+    model.update(points=int(len(t)), seed_dof=int(dof.sum()), source="the ensemble's own seeds",
+                 description="var of one seed's slope = exp(ln_A) (1 - alpha^2)^c_exponent n^-n_exponent")
+    return model
+
+
+def fit_scatter_model(points, n_exponent=None, c_exponent=None):
+    """The variance model from the scatter of replicate estimates; a dict as :func:`fit_variance_model`'s.
+
+    ``points``: one row per (n, alpha) with columns n, alpha, seeds (S, the
+    seeds one estimate averages), replicates (R), ``sd`` (the sd of the
+    estimate over the R replicates) and ``ln_var_se`` (the standard error of
+    ln sd^2, e.g. from :func:`granular_gas.analysis.calibration.scatter`).
+    The variance of one seed's slope that the scatter implies is S sd^2
+    (the estimate is the mean of S seeds' slopes over a window chosen by
+    those seeds, so this *effective* single-seed variance includes the
+    window's own noise); the model var_1 = A (1 - alpha^2)^p n^-q is fitted
+    to ln(S sd^2), less the small bias of the log of a sample variance with
+    R - 1 degrees of freedom, weighted by ``ln_var_se``.
+    """
+    t = points[np.isfinite(points["sd"]) & (points["sd"] > 0) & np.isfinite(points["ln_var_se"])]
+    if len(t) == 0:
+        raise ValueError("fit_scatter_model needs points with a finite replicate scatter")
+    alpha = t["alpha"].values.astype(float)
+    dof = t["replicates"].values - 1.0
+    y = np.log(t["seeds"].values * t["sd"].values ** 2) - np.array([log_variance_bias(d) for d in dof])
+    model = _fit_log_variance(y, t["ln_var_se"].values.astype(float), 1.0 - alpha * alpha, t["n"].values,
+                              n_exponent, c_exponent)
+    model.update(points=int(len(t)), seed_dof=int(dof.sum()), source="replicate scatter at the calibration points",
+                 description="effective var of one seed's slope = exp(ln_A) (1 - alpha^2)^c_exponent n^-n_exponent")
+    return model
+
+
+def _fit_log_variance(y, se, one_minus_alpha2, n, n_exponent, c_exponent):
+    """Weighted least squares of ln var = ln_A + p ln(1 - alpha^2) - q ln n; p or q fixed where given."""
+    lc = np.log(np.asarray(one_minus_alpha2, float))
+    ln_n = np.log(np.asarray(n, float))
     cols, fixed = [np.ones_like(y)], np.zeros_like(y)
     names = ["ln_A"]
     if c_exponent is None:
@@ -147,7 +189,8 @@ def fit_variance_model(table, n_exponent=None, c_exponent=None):
         names.append("n_exponent")
     else:
         fixed -= float(n_exponent) * ln_n
-    fit = wls(np.column_stack(cols), y - fixed, se)
+    X = np.column_stack(cols)
+    fit = wls(X, y - fixed, se)
     full = {"ln_A": 0, "c_exponent": 1, "n_exponent": 2}
     cov = np.zeros((3, 3))
     values = {"ln_A": math.nan, "c_exponent": c_exponent, "n_exponent": n_exponent}
@@ -158,9 +201,34 @@ def fit_variance_model(table, n_exponent=None, c_exponent=None):
     model = {k: float(v) for k, v in values.items()}
     for name in full:
         model[name + "_se"] = float(math.sqrt(cov[full[name], full[name]]))
-    model.update(cov=cov.tolist(), chi2_per_dof=fit["chi2_per_dof"], dof=fit["dof"], points=int(len(t)),
-                 seed_dof=int(dof.sum()),
-                 description="var of one seed's slope = exp(ln_A) (1 - alpha^2)^c_exponent n^-n_exponent")
+    model.update(cov=cov.tolist(), chi2_per_dof=fit["chi2_per_dof"], dof=fit["dof"],
+                 rank_deficient=bool(np.linalg.matrix_rank(X) < X.shape[1]))
+    return model
+
+
+COV_NAMES = ("ln_A", "c_exponent", "n_exponent")
+
+
+def model_row(model):
+    """A variance model as one flat table row (its covariance as cov_<a>__<b> columns)."""
+    row = {k: v for k, v in model.items() if k != "cov"}
+    cov = np.asarray(model["cov"], float)
+    for i, a in enumerate(COV_NAMES):
+        for j, b in enumerate(COV_NAMES):
+            row[f"cov_{a}__{b}"] = float(cov[i, j])
+    return row
+
+
+def model_from_row(row):
+    """The inverse of :func:`model_row` (``row``: a mapping or a one-row DataFrame)."""
+    if isinstance(row, pd.DataFrame):
+        if len(row) != 1:
+            raise ValueError(f"a variance model is one table row; got {len(row)}")
+        row = row.iloc[0]
+    model = {k: row[k] for k in row.keys() if not str(k).startswith("cov_")}
+    for k in ("ln_A", "c_exponent", "n_exponent"):
+        model[k] = float(model[k])
+    model["cov"] = [[float(row[f"cov_{a}__{b}"]) for b in COV_NAMES] for a in COV_NAMES]
     return model
 
 

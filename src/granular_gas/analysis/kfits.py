@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 
 from .haff import k_fit
-from .stats import Z95, scaled_se, wls
+from .stats import Z95, chi2_quantile95, scaled_se, wls
 
 
 # -- (b) the alpha-dependence of k_alpha -------------------------------------------------
@@ -121,3 +121,89 @@ def k_origin(table, se_column="se_sample"):
         rows.append({"n": int(n), "label": label, "weights": se_column, "k": k, "k_se": k_se,
                      "chi2_per_dof": chi2, "points": m})
     return pd.DataFrame(rows)
+
+
+# -- (e) a small-n effect: k_inf + c/n, and each n against the largest ---------------------
+
+# the 1/n term is quoted as the excess of k at this n over k at n -> infinity
+N_REF = 1000
+
+
+def k_small_n(table, se_column="k_alpha_se", n_ref=N_REF):
+    """k_alpha(n) = k_inf + d (n_ref/n) per alpha and pooled (one d, a k_inf per alpha).
+
+    ``d`` = k(n_ref) - k_inf is the size of a finite-n excess falling as 1/n,
+    the form a step at the smallest n takes (a straight line in log10 n,
+    :func:`k_growth`, is weighted towards the many large n and blind to it).
+    Returns ``(per_alpha, pooled)``: rows with alpha, points, n_min, n_max,
+    k_inf, k_inf_se, d, d_se (from the errors), chi2_per_dof, dof,
+    ``rejected`` (the model rejected at 5 %), d_se_scaled (inflated by
+    sqrt(chi2/dof) only then), z = d/d_se_scaled; per alpha with at least
+    three n (a dof), pooled over those.
+    """
+    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+    rows = []
+
+    def summary(f, idx, extra):
+        d = float(f["beta"][idx])
+        se = float(math.sqrt(f["cov"][idx, idx]))
+        scaled = scaled_se(se, f["chi2_per_dof"], f["dof"])
+        rejected = bool(f["dof"] > 0 and f["chi2_per_dof"] * f["dof"] > chi2_quantile95(f["dof"]))
+        return {**extra, "n_ref": int(n_ref), "d": d, "d_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
+                "rejected": rejected, "d_se_scaled": scaled, "z": d / scaled if scaled > 0 else math.nan}
+
+    for alpha, g in t.groupby("alpha"):
+        if g["n"].nunique() < 3:
+            continue
+        x = n_ref / g["n"].values.astype(float)
+        f = wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values)
+        rows.append(summary(f, 1, {"alpha": float(alpha), "points": int(len(g)), "n_min": int(g["n"].min()),
+                                   "n_max": int(g["n"].max()), "k_inf": float(f["beta"][0]),
+                                   "k_inf_se": float(math.sqrt(f["cov"][0, 0]))}))
+    per_alpha = pd.DataFrame(rows)
+    pooled = {}
+    keep = t[t.groupby("alpha")["n"].transform("nunique") >= 3]
+    if keep["alpha"].nunique() >= 1 and len(keep) >= 3:
+        alphas = np.sort(keep["alpha"].unique())
+        X = np.column_stack([(keep["alpha"].values == a).astype(float) for a in alphas]
+                            + [n_ref / keep["n"].values.astype(float)])
+        f = wls(X, keep["k_alpha"].values, keep[se_column].values)
+        pooled = summary(f, len(alphas), {"alpha": "pooled", "points": int(len(keep)), "n_min": int(keep["n"].min()),
+                                          "n_max": int(keep["n"].max()), "k_inf": math.nan, "k_inf_se": math.nan})
+    return per_alpha, pooled
+
+
+def k_vs_largest(table, se_column="k_alpha_se"):
+    """Each n against the largest n of its alpha: k(n) - k(n_max) with its error; a DataFrame.
+
+    The points are independent runs, so the difference's error is
+    sqrt(se(n)^2 + se(n_max)^2).  Rows per (alpha, n < n_max): diff, diff_se,
+    z; then per n (alpha = 'pooled') the weighted mean over alpha of the
+    differences at that n, with its error and chi2_per_dof of their
+    agreement (independent: each alpha has its own runs).
+    """
+    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+    rows = []
+    for alpha, g in t.groupby("alpha"):
+        g = g.sort_values("n")
+        if len(g) < 2:
+            continue
+        ref = g.iloc[-1]
+        for _, p in g.iloc[:-1].iterrows():
+            se = math.sqrt(p[se_column] ** 2 + ref[se_column] ** 2)
+            diff = float(p["k_alpha"] - ref["k_alpha"])
+            rows.append({"alpha": float(alpha), "n": int(p["n"]), "n_max": int(ref["n"]), "diff": diff, "diff_se": se,
+                         "z": diff / se, "chi2_per_dof": math.nan, "alphas": 1})
+    out = pd.DataFrame(rows)
+    if out.empty:
+        return pd.DataFrame(columns=["alpha", "n", "n_max", "diff", "diff_se", "z", "chi2_per_dof", "alphas"])
+    pooled = []
+    for n, g in out.groupby("n"):
+        w = 1.0 / g["diff_se"].values ** 2
+        m = float(np.sum(w * g["diff"].values) / np.sum(w))
+        se = float(1.0 / math.sqrt(np.sum(w)))
+        dof = len(g) - 1
+        chi2 = float(np.sum(w * (g["diff"].values - m) ** 2) / dof) if dof > 0 else math.nan
+        pooled.append({"alpha": "pooled", "n": int(n), "n_max": int(g["n_max"].max()), "diff": m, "diff_se": se,
+                       "z": m / se, "chi2_per_dof": chi2, "alphas": int(len(g))})
+    return pd.concat([out, pd.DataFrame(pooled)], ignore_index=True)

@@ -1,28 +1,32 @@
-"""The error-calibration figure: reported se over replicate scatter, per number."""
+"""The error-calibration figure: quoted se over replicate scatter, per published point."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .style import colours, figure, save
+from .style import figure, save
 
 
 def calibration(table, accepted, outputs):
-    """One point per reported number (ratio ± its sampling error), grouped by kind;
-    the band is the accepted range, the line a perfect calibration."""
-    per = table[~table["quantity"].str.startswith("all ")].reset_index(drop=True)
-    kinds = list(dict.fromkeys(per["kind"]))
-    fig, ax = figure(figsize=(6.4, 0.22 * len(per) + 1.4))
+    """One row per calibration point: quoted se / replicate scatter ± its sampling
+    error (filled), the same from the model refitted without that point (open),
+    and each replicate's own-seed se (grey crosses, for comparison); the band is
+    the accepted range, the line a perfect calibration."""
+    t = table.sort_values(["n", "alpha"]).reset_index(drop=True)
+    y = np.arange(len(t))
+    fig, ax = figure(figsize=(6.4, 0.3 * len(t) + 1.5))
     ax.axvspan(*accepted, color="tab:green", alpha=0.12, lw=0, label=f"accepted {accepted[0]:g}–{accepted[1]:g}")
     ax.axvline(1.0, color="k", lw=0.8)
-    for kind, col in zip(kinds, colours(len(kinds), "tab10")):
-        g = per[per["kind"] == kind]
-        ax.errorbar(g["ratio"], g.index, xerr=g["ratio_se"], fmt="o", ms=3, color=col, capsize=2, lw=0.8, label=kind)
-    ax.set_yticks(per.index, per["quantity"], fontsize=6)
-    ax.set_ylim(len(per) - 0.5, -0.5)
-    ax.set_xlabel("reported se / sd over replicates")
-    R = int(per["R"].max()) if len(per) else 0
-    ax.set_title(f"Error calibration: {R} independent replicate ensembles", fontsize=8)
+    ax.errorbar(t["ratio"], y, xerr=t["ratio_se"], fmt="o", ms=4, color="tab:blue", capsize=2, lw=0.8,
+                label="quoted se (calibrated model)")
+    ax.plot(t["ratio_loo"], y + 0.2, "o", ms=4, mfc="none", color="tab:blue", label="model fitted without this point")
+    ax.plot(t["ratio_own_seeds"], y - 0.2, "x", ms=4, color="0.5", label="each replicate's own-seed se")
+    ax.set_yticks(y, [f"n = {int(r.n):,}, α = {r.alpha:g} ({int(r.seeds)} seeds)" for r in t.itertuples()], fontsize=7)
+    ax.set_ylim(len(t) - 0.5, -0.5)
+    ax.set_xlabel("se / sd of 2γ over independent replicates")
+    R = int(t["replicates"].min()) if len(t) else 0
+    ax.set_title(f"Error calibration at the published points: {R} replicates each", fontsize=8)
     ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1))
-    ax.set_xlim(0, max(2.0, float(np.nanmax(per["ratio"] + per["ratio_se"])) * 1.05))
+    values = np.concatenate([t["ratio"] + t["ratio_se"], t["ratio_loo"], t["ratio_own_seeds"]])
+    ax.set_xlim(0.5, max(1.5, float(np.nanmax(values)) * 1.05))
     save(fig, outputs)

@@ -37,8 +37,9 @@ TABLES = {
     "haff": {
         "fits": "haff_fits", "k_model": "k_model", "k_residuals": "k_model_residuals", "k_growth": "k_growth",
         "k_old": "k_vs_n", "variance_model": "variance_model", "curves": "temperature_curves", "onsets": "collapse_onsets",
+        "k_small_n": "k_small_n", "k_vs_largest": "k_vs_largest",
     },
-    "calibration": {"calibration": "error_calibration", "numbers": "error_calibration_replicates"},
+    "calibration": {"calibration": "error_calibration", "numbers": "error_calibration_replicates", "model": "variance_calibration"},
     "clusters": {"clusters": "clusters", "snapshot": "cluster_snapshot", "runs": "cluster_runs"},
     "velocity": {"distributions": "velocity_distributions", "moments": "velocity_moments", "runs": "velocity_runs"},
     "k_windows": {"k": "k_windows"},

@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis.errors import fit_variance_model, point_table, with_model_errors
-from ..analysis.kfits import k_alpha_fit, k_growth, k_origin
+from ..analysis.errors import fit_variance_model, model_from_row, model_sd_one, point_table, with_model_errors
+from ..analysis.kfits import k_alpha_fit, k_growth, k_origin, k_small_n, k_vs_largest
 from ..output import open_run
 
 # Exponents of the variance model, var of one seed's slope ~ (1 - alpha^2)^p n^-q,
@@ -24,17 +24,27 @@ FREE_EXPONENT_DOF = 20
 
 
 def load(inputs):
-    """``series``: the fitted ensemble; ``figure_series``: the series figures 2 and 3 show (one n)."""
+    """``series``: the fitted ensemble; ``figure_series``: the series figures 2 and 3 show (one n);
+    ``calibration``: the variance model of the calibration scene (tables/variance_calibration.csv)."""
+    from .tables import read_csv
+
     return {"series": [open_run(p) for p in inputs["series"]],
-            "figure_series": [open_run(p) for p in inputs.get("figure_series", [])]}
+            "figure_series": [open_run(p) for p in inputs.get("figure_series", [])],
+            "calibration": read_csv(inputs["calibration"][0]) if inputs.get("calibration") else None}
 
 
-def point_fits(series, depth, collapse_margin, min_points):
-    """2 gamma per (n, alpha) with the ensemble's pooled error model, k_alpha and its error; (table, model).
+def point_fits(series, depth, collapse_margin, min_points, calibration=None):
+    """2 gamma per (n, alpha) with a pooled error model, k_alpha and its error; (table, model).
 
-    Each point's error comes from a variance model fitted once over all the
-    points of the ensemble (:func:`granular_gas.analysis.errors.fit_variance_model`),
-    not from the point's own few seeds, whose scatter would set the weights.
+    Each point's error comes from a variance model, not from the point's own
+    few seeds, whose scatter would set the weights: the calibration scene's
+    (``calibration``, one row of tables/variance_calibration.csv), fitted to
+    the scatter of independent replicates of the published points, else one
+    fitted over all the points of the ensemble
+    (:func:`granular_gas.analysis.errors.fit_variance_model`).  The ensemble's
+    own fit is kept beside the calibrated one (``own_*`` keys: its exponents,
+    chi2 and ``own_sd_ratio``, the geometric mean over the points of its
+    sd_one over the calibrated one).
     """
     points = [{"n": int(s.attrs["n"]), "alpha": float(s.attrs["alpha"]), "tau": s["tau"].values,
                "ln_T_seed": s["ln_T_seed"].values, "collapse_tau": s["collapse_tau"].values} for s in series]
@@ -51,13 +61,29 @@ def point_fits(series, depth, collapse_margin, min_points):
         c_exponent=None if free("alpha") else FIXED_C_EXPONENT,
     )
     model["fixed"] = ", ".join(name for name, column in (("c_exponent", "alpha"), ("n_exponent", "n")) if not free(column)) or "none"
+    model["calibrated"] = False
+    if calibration is not None:
+        own = model
+        model = model_from_row(calibration)
+        model["calibrated"] = True
+        sd_own, _ = model_sd_one(own, table["n"].values, table["alpha"].values)
+        sd_cal, _ = model_sd_one(model, table["n"].values, table["alpha"].values)
+        model.update({f"own_{k}": own[k] for k in ("ln_A", "c_exponent", "c_exponent_se", "n_exponent", "n_exponent_se",
+                                                  "chi2_per_dof", "dof", "fixed")})
+        model["own_sd_ratio"] = float(np.exp(np.mean(np.log(sd_own / sd_cal))))
     return with_model_errors(table, model), model
 
 
 def compute(data, depth, collapse_margin, min_points, figure_n):
     series = data["series"]
-    fits, model = point_fits(series, depth, collapse_margin, min_points)
+    fits, model = point_fits(series, depth, collapse_margin, min_points, calibration=data.get("calibration"))
     k_model, residuals = k_alpha_fit(fits)
+    small, small_pooled = k_small_n(fits)
+    if small_pooled:
+        small = pd.concat([small, pd.DataFrame([small_pooled])], ignore_index=True)
+    if small.empty:  # fewer than three n: no 1/n term to fit
+        small = pd.DataFrame(columns=["alpha", "points", "n_min", "n_max", "k_inf", "k_inf_se", "n_ref", "d", "d_se",
+                                      "chi2_per_dof", "dof", "rejected", "d_se_scaled", "z"])
     growth, pooled = k_growth(fits)
     if pooled:
         growth = pd.concat([growth, pd.DataFrame([pooled])], ignore_index=True)
@@ -72,6 +98,8 @@ def compute(data, depth, collapse_margin, min_points, figure_n):
         "k_growth": growth,
         "k_old": k_origin(fits, "se_sample"),
         "variance_model": pd.DataFrame([{k: v for k, v in model.items() if k != "cov"}]),
+        "k_small_n": small,
+        "k_vs_largest": k_vs_largest(fits),
         "curves": temperature_curves(shown),
         "onsets": collapse_onsets(shown),
     }
@@ -106,6 +134,7 @@ def summarise(tables):
     fits, km, growth, old, vm = tables["fits"], tables["k_model"], tables["k_growth"], tables["k_old"], tables["variance_model"].iloc[0]
     per_alpha = growth[growth["alpha"].astype(str) != "pooled"] if len(growth) else growth
     pooled = growth[growth["alpha"].astype(str) == "pooled"] if len(growth) else growth
+    small, vs = tables["k_small_n"], tables["k_vs_largest"]
     return {
         "k_alpha": [{"n": int(r.n), "alpha": float(r.alpha), "k_alpha": float(r.k_alpha), "se": float(r.k_alpha_se)} for r in fits.itertuples()],
         "k_model": [{"n": int(r.n), "a": float(r.a), "a_se": float(r.a_se_scaled), "b": float(r.b), "b_se": float(r.b_se_scaled),
@@ -115,8 +144,11 @@ def summarise(tables):
         "pooled_growth": ({"slope": float(pooled["slope"].iloc[0]), "ci95": [float(pooled["ci95_low"].iloc[0]), float(pooled["ci95_high"].iloc[0])]}
                           if len(pooled) else None),
         "k_old": [{"n": int(r.n), "k": float(r.k), "k_se": float(r.k_se), "chi2_per_dof": float(r.chi2_per_dof)} for r in old.itertuples()],
-        "variance_model": {"c_exponent": float(vm["c_exponent"]), "n_exponent": float(vm["n_exponent"]), "chi2_per_dof": float(vm["chi2_per_dof"]),
-                           "fixed": str(vm["fixed"])},
+        "variance_model": _variance_model(vm),
+        "small_n": [_small(r) for r in small[small["alpha"].astype(str) != "pooled"].itertuples()] if len(small) else [],
+        "small_n_pooled": _small(next(small[small["alpha"].astype(str) == "pooled"].itertuples())) if len(small) and (small["alpha"].astype(str) == "pooled").any() else None,
+        "vs_largest": [{"alpha": str(r.alpha), "n": int(r.n), "n_max": int(r.n_max), "diff": float(r.diff), "diff_se": float(r.diff_se),
+                        "z": float(r.z)} for r in vs.itertuples()] if len(vs) else [],
         "alpha_range": [float(fits["alpha"].min()), float(fits["alpha"].max())],
         "points": int(len(fits)),
         "ok": int((fits["status"] == "ok").sum()),
@@ -127,6 +159,57 @@ def summarise(tables):
     }
 
 
+def _variance_model(vm):
+    out = {"c_exponent": float(vm["c_exponent"]), "n_exponent": float(vm["n_exponent"]), "chi2_per_dof": float(vm["chi2_per_dof"]),
+           "fixed": str(vm["fixed"]), "calibrated": bool(vm["calibrated"])}
+    if out["calibrated"]:
+        out.update(c_exponent_se=float(vm["c_exponent_se"]), n_exponent_se=float(vm["n_exponent_se"]),
+                   points=int(vm["points"]), replicates=int(vm["replicates"]), n_range=[int(vm["n_min"]), int(vm["n_max"])],
+                   alpha_range=[float(vm["alpha_min"]), float(vm["alpha_max"])],
+                   own_c_exponent=float(vm["own_c_exponent"]), own_n_exponent=float(vm["own_n_exponent"]),
+                   own_sd_ratio=float(vm["own_sd_ratio"]))
+    return out
+
+
+def _small(r):
+    return {"alpha": str(r.alpha), "n_ref": int(r.n_ref), "k_inf": float(r.k_inf), "k_inf_se": float(r.k_inf_se), "d": float(r.d),
+            "d_se": float(r.d_se_scaled), "chi2_per_dof": float(r.chi2_per_dof), "dof": int(r.dof), "rejected": bool(r.rejected),
+            "n_min": int(r.n_min), "n_max": int(r.n_max)}
+
+
+def _small_n_lines(s):
+    """The small-n effect: k_inf + d n_ref/n per alpha and pooled, and each alpha's smallest n against its largest."""
+    if not s["small_n"]:
+        return []
+    first = s["small_n"][0]
+    ref, n_min, n_max = first["n_ref"], first["n_min"], first["n_max"]
+    largest = {(r["alpha"], r["n"]): r for r in s["vs_largest"]}
+    lines = ["", (f"Is k_α different at small n? Fitted per α as k_α(n) = k∞ + d·({ref:,}/n) over n = {n_min:,} … {n_max:,} "
+                  f"(`tables/k_small_n.csv`; d = k_α({ref:,}) − k∞, ± its se), and k_α at n = {n_min:,} against the largest n "
+                  "(`tables/k_vs_largest.csv`, independent runs):"), "",
+             f"| α | k∞ | d | χ²/dof | k_α({n_min:,}) − k_α({n_max:,}) |", "|---:|---:|---:|---:|---:|"]
+    for r in s["small_n"] + ([s["small_n_pooled"]] if s["small_n_pooled"] else []):
+        pooled = r["alpha"] == "pooled"
+        v = largest.get((r["alpha"], r["n_min"]))
+        diff = _pm(v["diff"], v["diff_se"]) if v else ""
+        kinf = "(one per α)" if pooled else _pm(r["k_inf"], r["k_inf_se"])
+        label = "pooled (one d)" if pooled else f"{float(r['alpha']):g}"
+        lines.append(f"| {label} | {kinf} | {r['d']:+.4f} ± {r['d_se']:.4f} | {r['chi2_per_dof']:.2g} ({r['dof']} dof) | {diff} |")
+    p = s["small_n_pooled"] or first
+    z = p["d"] / p["d_se"] if p["d_se"] > 0 else float("nan")
+    where = "pooled over α" if s["small_n_pooled"] else f"at α = {float(p['alpha']):g}"
+    if abs(z) >= 2:
+        side = "larger" if p["d"] > 0 else "smaller"
+        verdict = (f"k_α is {side} at n = {ref:,} than as n → ∞ by {abs(p['d']):.4f} ± {p['d_se']:.4f} ({where}, {abs(z):.1f}σ): "
+                   "a finite-n effect, if a small one")
+    else:
+        verdict = (f"no finite-n effect resolved: d = {p['d']:+.4f} ± {p['d_se']:.4f} ({where}, {abs(z):.1f}σ); "
+                   f"these seeds resolve an excess of k_α at n = {ref:,} down to about {2 * p['d_se']:.4f} (2σ), "
+                   "and a smaller one is not excluded")
+    lines += ["", verdict + "."]
+    return lines
+
+
 def _pm(x, e, digits=4):
     return f"{x:.{digits}f} ± {e:.{digits}f}"
 
@@ -135,7 +218,8 @@ def render(s):
     alphas = sorted({r["alpha"] for r in s["k_alpha"]})
     ns = sorted({r["n"] for r in s["k_alpha"]})
     cell = {(r["n"], r["alpha"]): r for r in s["k_alpha"]}
-    lines = ["k_α = 2γ/(1 − α²) per (n, α), ± its calibrated standard error (`tables/haff_fits.csv`; "
+    calibrated = "calibrated" if s["variance_model"]["calibrated"] else "model (uncalibrated)"
+    lines = [f"k_α = 2γ/(1 − α²) per (n, α), ± its {calibrated} standard error (`tables/haff_fits.csv`; "
              "theory: 0.9 for this uniform start, 1 for a Gaussian one):", "",
              "| n | " + " | ".join(f"α = {a:g}" for a in alphas) + " |", "|---:|" + "---:|" * len(alphas)]
     for n in ns:
@@ -151,13 +235,24 @@ def render(s):
             p = s["pooled_growth"]
             text += f"; pooled over α (one slope, an intercept per α): {p['slope']:+.4f} [{p['ci95'][0]:+.4f}, {p['ci95'][1]:+.4f}]"
         lines += ["", text + "."]
+    lines += _small_n_lines(s)
     old = ", ".join(f"{r['n']:,}: {r['k']:.4f} ± {r['k_se']:.4f} (χ²/dof {r['chi2_per_dof']:.2g})" for r in s["k_old"])
     vm = s["variance_model"]
     a0, a1 = s["alpha_range"]
+    if vm["calibrated"]:
+        (n0, n1), (c0, c1) = vm["n_range"], vm["alpha_range"]
+        exps = " ".join(f"{label}{vm[key]:.2f}" + (" (fixed)" if key in vm["fixed"] else f" ± {vm[key + '_se']:.2f}")
+                        for key, label in (("c_exponent", "(1 − α²)^"), ("n_exponent", "n^−")))
+        errors = (f"Errors: one variance model, var(2γ of one seed) ∝ {exps}, fitted to the scatter of 2γ over "
+                  f"{vm['replicates']} independent replicates at each of {vm['points']} of these points (n = {n0:,} … {n1:,}, "
+                  f"α = {c0:g} … {c1:g}; the calibration scene, χ²/dof {vm['chi2_per_dof']:.2g}). "
+                  f"This ensemble's own few seeds per point would give (1 − α²)^{vm['own_c_exponent']:.2f} n^−{vm['own_n_exponent']:.2f} "
+                  f"and an sd {vm['own_sd_ratio']:.2f} times the calibrated one (geometric mean over the points). ")
+    else:
+        errors = (f"Errors: one variance model fitted to this ensemble's own seeds, not calibrated, var(2γ of one seed) ∝ "
+                  f"(1 − α²)^{vm['c_exponent']:.2f} n^−{vm['n_exponent']:.2f} (χ²/dof {vm['chi2_per_dof']:.2g}; exponents fixed: {vm['fixed']}). ")
     lines += ["", (
-        f"Errors: one variance model per ensemble, var(2γ of one seed) ∝ (1 − α²)^{vm['c_exponent']:.2f} n^−{vm['n_exponent']:.2f} "
-        f"(χ²/dof {vm['chi2_per_dof']:.2g}; exponents fixed to their measured values: {vm['fixed']}), "
-        "calibrated against independent replicates (the calibration scene). "
+        errors +
         f"Fit window: ln(T0/T) of the ensemble mean from {s['window_depth'][0]:g} to {s['window_depth'][1]:g}, ending before "
         f"any collapse onset (engine or stalled clock); {s['ok']} of {s['points']} points fitted from {s['runs']} runs, "
         f"{s['collapsed_runs']} of which collapsed later ({s['windows_ended_by_collapse']} windows cut short by one). "
