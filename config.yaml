@@ -193,6 +193,7 @@ calibration:
   # model is fitted to that scatter and the haff study quotes its errors from
   # it.  The costly points (n = 10^5 at alpha = 0.98, n = 10^6) are added by
   # workflow/presets/checks.yaml.
+  ensemble: haff                   # the published ensemble (haff_fit.ensemble) whose points are replicated
   replicates: 220
   haff_times: 1.5                  # the replicate runs end here, past the fit window (the first e-fold: 1/k Haff times)
   points: [[1000, 0.6], [1000, 0.9], [1000, 0.98], [3000, 0.8], [10000, 0.6], [10000, 0.9], [10000, 0.98], [100000, 0.6], [100000, 0.9]]

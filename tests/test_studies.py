@@ -449,7 +449,7 @@ def test_calibration_scene_replicates_published_points_on_fresh_seeds():
     f, vm = fits["fits"], fits["variance_model"].iloc[0]
     np.testing.assert_allclose(f["two_gamma_se"], model_sd_one(m, f["n"].values, f["alpha"].values)[0] / np.sqrt(f["seeds"]), rtol=1e-12)
     assert bool(vm["calibrated"]) and np.isfinite(vm["own_sd_ratio"])
-    assert "fitted to the scatter of 2γ over 6 independent replicates" in haff.render(haff.summarise(fits))
+    assert "fitted to the scatter of 2γ over 6 independent replicates at each of 3 points of the `haff` ensemble" in haff.render(haff.summarise(fits))
 
 
 def test_haff_tables_and_states_a_planted_small_n_effect():
@@ -474,12 +474,14 @@ def test_calibration_options_refuse_what_the_scene_cannot_replicate():
     from granular_gas.studies import calibration
 
     def config(**cal):
-        return {"calibration": {"replicates": 10, "haff_times": 1.5, "points": [[1000, 0.9]], **cal},
+        return {"calibration": {"ensemble": "haff", "replicates": 10, "haff_times": 1.5, "points": [[1000, 0.9]], **cal},
                 "haff_fit": {"ensemble": "haff", "depth": [0.0, 1.0], "collapse_margin": 0.9, "min_points": 5},
                 "ensembles": {"haff": {**CALIBRATION_RUNS, "n": [1000, 3000], "alpha": [0.8, 0.9]}}}
 
     o = calibration.rule_options(config())
     assert o["points"] == [[1000, 0.9]] and "n" not in o["runs"] and "alpha" not in o["runs"]
+    with pytest.raises(ValueError, match=r"calibration.ensemble = 'nope' must name an ensemble"):
+        calibration.rule_options(config(ensemble="nope"))
     with pytest.raises(ValueError, match=r"calibration.points\[1\] = \[1000, 0.95\] is not a point"):
         calibration.rule_options(config(points=[[1000, 0.9], [1000, 0.95]]))
     with pytest.raises(ValueError, match=r"calibration.haff_times = 1.0 must be at least 1.2"):

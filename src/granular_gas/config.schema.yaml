@@ -84,16 +84,17 @@ properties:
   calibration:
     type: object
     additionalProperties: false
-    required: [replicates, haff_times, points]
+    required: [ensemble, replicates, haff_times, points]
     description: "The error-calibration scene: the fitted ensemble's own estimator repeated on independent replicates at published points (tables/error_calibration.csv); the variance model of the quoted errors is fitted to their scatter (tables/variance_calibration.csv)."
     properties:
+      ensemble: {type: string, description: "The ensemble whose points are replicated: its seed count, record grid and run settings (the fitted one, haff_fit.ensemble, for calibrated errors)."}
       replicates: {type: integer, minimum: 3, description: "Independent replicates per point (the relative error of each ratio is about 1/sqrt(2(R-1)): 201 for 5 %)."}
       haff_times: {type: number, exclusiveMinimum: 0, description: "Length of the replicate runs in Haff times 1/(1 - alpha^2): their record grid is the fitted ensemble's, cut here (at most its haff_times, at least 1.2 * haff_fit.depth[1])."}
       points:
         type: array
         minItems: 1
         uniqueItems: true
-        description: "[n, alpha] pairs, each a point of the fitted ensemble (haff_fit.ensemble); its seed count per replicate is that point's."
+        description: "[n, alpha] pairs, each a point of calibration.ensemble; its seed count per replicate is that point's."
         items: {type: array, minItems: 2, maxItems: 2, prefixItems: [{type: integer, minimum: 2}, {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}]}
 
   haff_fit:

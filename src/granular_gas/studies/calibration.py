@@ -45,17 +45,22 @@ def stream_name(ensemble):
 
 def rule_options(config):
     """The calibration rule's options from the expanded workflow config; refuses
-    points that are not points of the fitted ensemble, or a run too short for
-    the fit window, naming the key."""
+    points that are not points of ``calibration.ensemble``, or a run too short
+    for the fit window, naming the key.  The ensemble is named in the
+    calibration block, not taken from haff_fit, so that fitting another
+    ensemble (docs/adding-a-scene.md) reruns no calibration; the haff study
+    then says which ensemble its errors were calibrated on."""
     cal = config["calibration"]
-    name = config["haff_fit"]["ensemble"]
+    name = cal["ensemble"]
+    if name not in config["ensembles"]:
+        raise ValueError(f"config: calibration.ensemble = {name!r} must name an ensemble (one of {', '.join(config['ensembles'])})")
     ens = config["ensembles"][name]
     for i, (n, alpha) in enumerate(cal["points"]):
         if int(n) not in [int(v) for v in ens["n"]] or float(alpha) not in [float(a) for a in ens["alpha"]]:
-            raise ValueError(f"config: calibration.points[{i}] = [{n}, {alpha}] is not a point of the fitted ensemble "
+            raise ValueError(f"config: calibration.points[{i}] = [{n}, {alpha}] is not a point of the ensemble "
                              f"'{name}' (n in {ens['n']}, alpha in {ens['alpha']})")
     if ens.get("haff_times") is None:
-        raise ValueError(f"config: calibration needs the fitted ensemble '{name}' to end at haff_times (its runs' grid in Haff times)")
+        raise ValueError(f"config: calibration needs the ensemble '{name}' to end at haff_times (its runs' grid in Haff times)")
     if float(cal["haff_times"]) > float(ens["haff_times"]):
         raise ValueError(f"config: calibration.haff_times = {cal['haff_times']} must be at most ensembles.{name}.haff_times = {ens['haff_times']}")
     depth_end = float(config["haff_fit"]["depth"][1])

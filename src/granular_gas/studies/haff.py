@@ -167,7 +167,7 @@ def _variance_model(vm):
                    points=int(vm["points"]), replicates=int(vm["replicates"]), n_range=[int(vm["n_min"]), int(vm["n_max"])],
                    alpha_range=[float(vm["alpha_min"]), float(vm["alpha_max"])],
                    own_c_exponent=float(vm["own_c_exponent"]), own_n_exponent=float(vm["own_n_exponent"]),
-                   own_sd_ratio=float(vm["own_sd_ratio"]))
+                   own_sd_ratio=float(vm["own_sd_ratio"]), ensemble=str(vm["ensemble"]))
     return out
 
 
@@ -244,7 +244,7 @@ def render(s):
         exps = " ".join(f"{label}{vm[key]:.2f}" + (" (fixed)" if key in vm["fixed"] else f" ± {vm[key + '_se']:.2f}")
                         for key, label in (("c_exponent", "(1 − α²)^"), ("n_exponent", "n^−")))
         errors = (f"Errors: one variance model, var(2γ of one seed) ∝ {exps}, fitted to the scatter of 2γ over "
-                  f"{vm['replicates']} independent replicates at each of {vm['points']} of these points (n = {n0:,} … {n1:,}, "
+                  f"{vm['replicates']} independent replicates at each of {vm['points']} points of the `{vm['ensemble']}` ensemble (n = {n0:,} … {n1:,}, "
                   f"α = {c0:g} … {c1:g}; the calibration scene, χ²/dof {vm['chi2_per_dof']:.2g}). "
                   f"This ensemble's own few seeds per point would give (1 − α²)^{vm['own_c_exponent']:.2f} n^−{vm['own_n_exponent']:.2f} "
                   f"and an sd {vm['own_sd_ratio']:.2f} times the calibrated one (geometric mean over the points). ")
