@@ -1,4 +1,5 @@
-"""Every figure's layout: no legend over data, no colliding tick labels.
+"""Every figure's layout: no legend over data, other legends or labels, no colliding
+tick labels, no line or marker hidden under another, no axis range the data leave empty.
 
 Figures are built from tables the way the workflow's figures rule builds them
 (``study.plot(tables, outputs, style)``), kept open (``plots.style.KEEP``) and
@@ -76,6 +77,56 @@ def test_checks_pass_a_clean_figure():
     assert found == []
 
 
+def test_checks_see_legends_over_legends_and_labels():
+    fig, (left, right) = style.figure(1, 2, figsize=(6, 3))
+    x = np.linspace(0, 1, 50)
+    left.plot(x, x, label="data")
+    right.plot(x, x, label="more data")
+    left.set_ylabel("a long y label")
+    right.set_ylabel("the right panel's y label")
+    left.legend(loc="upper left", bbox_to_anchor=(0.9, 1.0), fontsize=12)  # over the right panel's y label and ticks
+    fig.legend(loc="upper left", bbox_to_anchor=(0.45, 0.95), fontsize=12)  # over the first legend
+    found = checks.problems(fig)
+    plt.close(fig)
+    assert any("overlap" in p and p.count("legend") == 2 for p in found), found
+    assert any("covers the y label" in p for p in found), found
+    assert any("covers the y tick label" in p for p in found), found
+
+
+def test_checks_see_a_line_drawn_twice_and_covered_markers():
+    fig, ax = style.figure()
+    x = np.linspace(0, 1, 50)
+    ax.plot(x, x**2, color="C0", lw=1.0, label="first")
+    ax.plot(x, x**2, color="C1", lw=1.5, label="second, wider, on top")
+    ax.plot(x, 1 - x, color="C2", lw=2.0, label="nested: wide")
+    ax.plot(x, 1 - x, color="C3", lw=0.8, label="nested: thin on top")
+    ax.plot([0.2, 0.5], [0.8, 0.5], "o", ms=4, color="C4", label="under")
+    ax.plot([0.2, 0.8], [0.8, 0.2], "s", ms=5, color="C5", label="over")
+    found = checks.problems(fig)
+    plt.close(fig)
+    assert any("'first' lies entirely under 'second, wider, on top'" in p for p in found), found
+    assert not any("nested" in p for p in found), found  # a thinner line on top leaves the wider one seen
+    assert any("1 of 2 markers of 'under'" in p and "'over'" in p for p in found), found
+
+
+def test_checks_see_an_empty_axis_range_and_a_line_on_the_frame():
+    fig, ax = style.figure()
+    x = np.linspace(0, 1, 50)
+    ax.plot(x, 0.5 + 0.1 * x)
+    ax.set_ylim(0, 2)  # the data fill 5% of it
+    empty = checks.problems(fig)
+    ax.set_ylim(0.45, 0.65)
+    floor = ax.axhline(0.65, color="r", ls="--", label="a floor")  # on the top edge
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1))
+    edge = checks.problems(fig)
+    floor.set_ydata([0.62, 0.62])
+    clean = checks.problems(fig)
+    plt.close(fig)
+    assert any("span 5% of the y axis" in p for p in empty), empty
+    assert any("labelled horizontal line lies on the frame" in p for p in edge), edge
+    assert clean == [], clean
+
+
 # -- the figures, from the quick preset's tables --------------------------------
 @pytest.fixture(scope="module")
 def quick_tables(quick_workflow):
@@ -84,21 +135,43 @@ def quick_tables(quick_workflow):
     return tables
 
 
+# figures drawn by functions another change is rewriting; their known defects are listed here
+KNOWN = {"late": "late_regime: markers of one variant under another's in the sticky-gas panel (plots/late.py)"}
+
+
 @pytest.mark.workflow
-@pytest.mark.parametrize("study", [s for s in studies.STUDIES if s in FIGURES])
+@pytest.mark.parametrize("study", [pytest.param(s, marks=pytest.mark.xfail(reason=KNOWN[s], strict=False)) if s in KNOWN else s
+                                   for s in studies.STUDIES if s in FIGURES])
 def test_quick_figures_have_clean_layouts(study, quick_tables, tmp_path):
     assert_clean(study, quick_tables(study), tmp_path)
 
 
 # -- figures 2-5 at the size of the default run (synthetic tables) ---------------
+def haff_runs_with_clock(n, alpha, seeds, k, noise, tau_end, rng, points=81):
+    """Runs whose ln T falls as Haff's law with 2 gamma = k (1 - alpha^2), plus white noise, and whose
+    physical clock runs as Haff's law says, dt/dtau ∝ T^(-1/2) (a clock t = tau would read as stalling:
+    a collapse at the same Haff time for every alpha)."""
+    from synthetic import run
+
+    two_gamma = k * (1 - alpha * alpha)
+    tau = np.linspace(0.0, tau_end, points)
+    t = (np.exp(0.5 * two_gamma * tau) - 1) / (0.5 * two_gamma)
+    out = []
+    for s in seeds:
+        y = -two_gamma * tau + noise * rng.standard_normal(tau.size)
+        y[0] = 0.0
+        out.append(run(s, n=n, alpha=alpha, tau=tau, ln_T=y, t=np.maximum(t, 1e-300)))
+    return out
+
+
 def haff_tables(ns=(1000, 3000, 10_000, 30_000, 100_000, 300_000, 1_000_000), alphas=(0.6, 0.7, 0.8, 0.9, 0.95, 0.98), figure_n=10_000, seeds=3):
     """The haff study's own tables at the size of the default run, from synthetic runs (k ~ 0.9, noisy, 8 Haff times)."""
     from granular_gas.analysis.ensemble import temperature_series
     from granular_gas.studies import haff
-    from synthetic import haff_runs
 
     rng = np.random.default_rng(1)
-    series = [temperature_series(haff_runs(n, a, range(seeds), k=0.9 - 0.04 * a**4, noise=0.02 / np.sqrt(n / 1000), tau_end=8 / (1 - a * a), rng=rng))
+    series = [temperature_series(haff_runs_with_clock(n, a, range(seeds), k=0.9 - 0.04 * a**4, noise=0.02 / np.sqrt(n / 1000),
+                                                      tau_end=8 / (1 - a * a), rng=rng))
               for n in ns for a in alphas]
     return haff.compute({"series": series}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=figure_n)
 

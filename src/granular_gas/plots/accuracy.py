@@ -74,7 +74,8 @@ def numerics(table, outputs):
                            ("energy_ledger_epoch_error_max", "ledger, worst renormalisation epoch (units of its T)", "s"),
                            ("energy_sum_drift_max", "running energy sum against exact", "^")):
         y = np.maximum(led[col].astype(float).values, 1e-18)
-        left.loglog(led["events"], y, mk + "-", ms=4, label=label)
+        # hollow markers of three shapes: where two errors are equal both stay visible
+        left.loglog(led["events"], y, mk + "-", ms=5, mfc="none", mew=1.1, label=label)
     left.axhline(eps, color="k", lw=0.8, ls=":", label=f"machine epsilon ({eps:.1e})")
     left.set_xlabel("events")
     left.set_ylabel("relative error")
@@ -100,19 +101,23 @@ def regularization(table, curves, sizes, outputs):
     for i, scene in enumerate(scenes):
         t = table[table["scene"] == scene]
         ax = axes[i, 0]
+        drawn = 0  # lines so far in this panel (each later one thinner)
         for model, ls in (("tc", "-"), ("cutoff", "--")):
             sub = curves[(curves["scene"] == scene) & (curves["model"] == model)]
             values = sorted(sub["parameter"].unique())
             cols = colours(len(values), "viridis" if model == "tc" else "plasma")
             for v, c in zip(values, cols):
                 s = sub[sub["parameter"] == v]
-                ax.plot(s["tau"], s["ln_T_rel"], ls, color=c, lw=1, label=f"{'t_c' if model == 'tc' else 'δ'} = {v:g}")
+                # each later line thinner: curves that coincide show as nested stripes, none hidden
+                ax.plot(s["tau"], s["ln_T_rel"], ls, color=c, lw=2.4 * 0.84**drawn, label=f"{'t_c' if model == 'tc' else 'δ'} = {v:g}")
+                drawn += 1
         ax.set_xlabel("τ")
         ax.set_ylabel("ln(T/T0), mean over seeds")
         ax.set_title(f"{scene}: ln T(τ)")
         _below(ax, ncol=2)
         ax = axes[i, 1]
         if scene in sizes and len(sizes[scene]):
+            drawn = 0
             for model, ls in (("tc", "-"), ("cutoff", "--")):
                 sub = sizes[scene][sizes[scene]["model"] == model]
                 values = sorted(sub["parameter"].unique())
@@ -120,7 +125,8 @@ def regularization(table, curves, sizes, outputs):
                 for v, c in zip(values, cols):
                     s = np.sort(sub[sub["parameter"] == v]["grains"].values)
                     if s.size:
-                        ax.step(s, 1 - np.arange(s.size) / s.size, ls, where="post", color=c, lw=1)
+                        ax.step(s, 1 - np.arange(s.size) / s.size, ls, where="post", color=c, lw=2.4 * 0.84**drawn)
+                        drawn += 1
             ax.set_xscale("log")
             log_ticks(ax, "x")
             ax.set_xlabel("cluster size (grains)")
@@ -157,7 +163,8 @@ def regularization(table, curves, sizes, outputs):
                         transform=ax.get_xaxis_transform(), zorder=5)
         if (t["reached_tau_end"] < t["seeds"]).any():
             handles.append(Line2D([], [], ls="none", marker="x", color="tab:red", ms=7, mew=1.6, label="some seeds collapsed (value missing)"))
-        handles.append(Line2D([], [], ls=":", marker="o", color="0.5", alpha=0.6, ms=3, label="% collisions made elastic (right axis)"))
+        for model, mk, colour in (("tc", "o", "tab:blue"), ("cutoff", "s", "tab:orange")):
+            handles.append(Line2D([], [], ls=":", marker=mk, color=colour, alpha=0.45, ms=3, label=f"{model}: % collisions made elastic (right axis)"))
         ax.set_xscale("log")
         ax.set_xlabel("t_c (TC) or δ (cutoff)")
         ax.set_ylabel("final ln(T/T0)")

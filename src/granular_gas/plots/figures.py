@@ -21,18 +21,23 @@ def _outside_legend(ax, handles=None, **kw):
 
 
 def temperature(curves, onsets, fits, outputs, log=False, style=None):
-    """Figures 2 (T/T0 against tau) and 3 (ln T against tau, with the Haff fits).
+    """Figures 2 (T/T0 against tau) and 3 (ln T against tau in Haff times).
 
     ``curves``: the haff study's temperature curves (one n, every alpha);
     bands are the seed-to-seed standard deviation; a cross marks each run's
     collapse onset.
 
-    Figure 2 has a log tau axis: a run cools over about 1/(1 - alpha^2)
-    collisions per grain, so on a linear axis alpha = 0.6 ... 0.8 are squeezed
-    into its first few per cent; on a log axis every alpha gets the same
-    width.  Its lower panel shows the seed-to-seed sd relative to the mean,
-    which on the T axis is thinner than the line.  Figure 3 keeps a linear
-    tau axis, where Haff's law is a straight line.
+    A run cools over about 1/(1 - alpha^2) collisions per grain (one Haff
+    time), so on a linear tau axis alpha = 0.6 ... 0.9 are squeezed into its
+    first few per cent.  Figure 2 has a log tau axis, where every alpha gets
+    the same width; its lower panel shows the seed-to-seed sd relative to the
+    mean (on the T axis it is thinner than the line), drawn only where at
+    least two seeds remain, dashed where some have stopped.  Figure 3 draws
+    ln T against (1 - alpha^2) tau, Haff times: Haff's law is then one
+    straight line for every alpha, ln T = -k (1 - alpha^2) tau, and the
+    curves leave it where their gas stops cooling homogeneously.  Every
+    alpha's fit window is the same band of cooling depth, shaded; a window
+    cut short by a collapse ends in a bar on its curve.
     """
     from matplotlib.lines import Line2D
 
@@ -45,48 +50,62 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
         spread = None
     else:
         fig, (ax, spread) = figure(2, 1, figsize=(6.4, 4.6), sharex=True, gridspec_kw={"height_ratios": (3, 1.2)})
+    fewer = False  # some seeds stopped before the end of a curve
     for a, col in zip(alphas, cols):
         c = curves[curves["alpha"] == a]
         tau = c["tau"].values
+        count = c["count"].values if "count" in c else np.full(tau.size, seeds)
+        haff_time = 1.0 / (1.0 - a * a)
         if log:
             y, sd = c["ln_T_rel_mean"].values, c["ln_T_sd"].values
+            x = tau / haff_time
         else:
             y, sd = c["T_rel_mean"].values, c["T_rel_sd"].values
             keep = tau > 0  # log axis
-            tau, y, sd = tau[keep], y[keep], sd[keep]
-        ax.plot(tau, y, color=col, lw=1.3, label=_alpha_label(a), zorder=2)
-        ax.fill_between(tau, y - sd, y + sd, color=col, alpha=0.3, lw=0, zorder=1)
+            tau, y, sd, count = tau[keep], y[keep], sd[keep], count[keep]
+            x = tau
+        ax.plot(x, y, color=col, lw=1.3, label=_alpha_label(a), zorder=2)
+        ax.fill_between(x, y - sd, y + sd, color=col, alpha=0.3, lw=0, zorder=1)
         o = onsets[(onsets["alpha"] == a) & (onsets["n"] == n)]["collapse_tau"].values
         if o.size:
-            ax.plot(o, np.interp(o, tau, y), "x", color=col, ms=5, mew=1.2, zorder=4)
+            xo = o / haff_time if log else o
+            ax.plot(xo, np.interp(xo, x, y), "x", color=col, ms=5, mew=1.2, zorder=4)
         if spread is not None:
-            rel = np.where(y > 0, sd / np.where(y > 0, y, 1.0), np.nan)
-            spread.plot(tau, 100 * rel, color=col, lw=1.1)
-        if log:
-            ax.plot(tau, -(1 - a * a) * tau, ls=":", color=col, lw=0.9)
-            if fits is not None:
-                row = fits[(fits["alpha"] == a) & (fits["n"] == n)]
-                if len(row) and np.isfinite(row["two_gamma"].iloc[0]):
-                    r = row.iloc[0]
-                    t = np.linspace(r["window_tau_start"], r["window_tau_end"], 20)
-                    # the fitted line over its window: black-edged, in the alpha's colour, above the curves
-                    ax.plot(t, -r["two_gamma"] * t, color="k", lw=4.2, solid_capstyle="butt", zorder=3)
-                    ax.plot(t, -r["two_gamma"] * t, color=col, lw=2.0, solid_capstyle="butt", zorder=3)
-                    ax.plot(t[[0, -1]], -r["two_gamma"] * t[[0, -1]], "|", color="k", ms=9, mew=1.4, zorder=3)
+            # an sd needs two seeds: none is drawn where one is left (it would read as 0 %)
+            rel = np.where((y > 0) & (count >= 2), sd / np.where(y > 0, y, 1.0), np.nan)
+            full = count >= seeds
+            spread.plot(x, np.where(full, 100 * rel, np.nan), color=col, lw=1.1)
+            if (~full & (count >= 2)).any():
+                fewer = True
+                part = ~full | np.r_[~full[1:], False]  # joined to the full part
+                spread.plot(x, np.where(part, 100 * rel, np.nan), color=col, lw=1.0, ls="--")
+        if log and fits is not None:
+            row = fits[(fits["alpha"] == a) & (fits["n"] == n)]
+            if len(row) and np.isfinite(row["two_gamma"].iloc[0]) and "window_end_reason" in row and row["window_end_reason"].iloc[0] == "collapse":
+                xe = float(row["window_tau_end"].iloc[0]) / haff_time
+                ax.plot([xe], [np.interp(xe, x, y)], "|", color="k", ms=9, mew=1.4, zorder=4)
     handles, _ = ax.get_legend_handles_labels()
     if len(onsets[onsets["n"] == n]):
         handles.append(Line2D([], [], ls="none", marker="x", color="0.3", ms=5, mew=1.2, label="collapse onset (a run)"))
     if log:
         lo = float(curves["ln_T_rel_mean"].min())
         ax.set_ylim(max(lo * 1.05, -12), 0.3)
-        ax.set_xlim(0, float(curves["tau"].max()))
+        right = float((curves["tau"] * (1 - curves["alpha"] ** 2)).max())
+        ax.set_xlim(0, right)
+        xs = np.array([0.0, right])
+        ax.plot(xs, -K_GAUSSIAN * xs, ls=":", color="k", lw=0.9, zorder=3)
+        ax.plot(xs, -K_UNIFORM * xs, ls="--", color="k", lw=0.8, zorder=3)
+        handles.append(Line2D([], [], ls=":", color="k", lw=0.9, label=f"Haff, k = {K_GAUSSIAN:g}"))
+        handles.append(Line2D([], [], ls="--", color="k", lw=0.8, label=f"k = {K_UNIFORM:g}: uniform start's\ninitial rate"))
         ax.set_ylabel("ln (T / T0)")
-        ax.set_title(f"Figure 3: ln T(τ); n = {n}, L = n, {seeds} seeds")
-        handles.append(Line2D([], [], ls=":", color="0.3", lw=0.9, label="Haff with k = 1"))
-        if fits is not None:
-            handles.append(Line2D([], [], color="0.5", lw=2.0, marker="|", ms=9, mec="k", mew=1.4,
-                                  path_effects=_edge(), label="fit over its window\n(slope: 2γ of figure 4)"))
-        ax.set_xlabel("τ = 2N/n (collisions per grain)")
+        ax.set_title(f"Figure 3: ln T against Haff times (1 − α²)τ; n = {n}, L = n, {seeds} seeds")
+        if fits is not None and len(fits):
+            d0, d1 = float(fits["depth_start"].iloc[0]), float(fits["depth_end"].iloc[0])
+            ax.axhspan(-d1, -d0, color="0.85", lw=0, zorder=0)
+            handles.append(_band_patch("0.75", f"fit window, every α:\nln(T0/T) from {d0:g} to {d1:g}\n(slopes: figure 4)"))
+            if "window_end_reason" in fits and (fits[fits["n"] == n]["window_end_reason"] == "collapse").any():
+                handles.append(Line2D([], [], ls="none", marker="|", color="k", ms=9, mew=1.4, label="window cut short\nby a collapse"))
+        ax.set_xlabel("(1 − α²) τ  (Haff times; τ = 2N/n, collisions per grain)")
     else:
         ax.set_xscale("log")
         ax.set_ylabel("T / T0")
@@ -96,6 +115,8 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
         spread.set_ylabel("sd / mean (%)")
         spread.set_ylim(0, None)
         spread.set_xlabel("τ = 2N/n (collisions per grain)")
+        if fewer:
+            handles.append(Line2D([], [], color="0.3", lw=1.0, ls="--", label="lower panel, dashed:\nsome seeds stopped\n(none drawn below 2)"))
         positive = curves["tau"][curves["tau"] > 0]
         ax.set_xlim(float(positive.min()), float(curves["tau"].max()))
     _outside_legend(ax, handles)
@@ -115,13 +136,18 @@ def _band_patch(colour, label):
 
 
 def haff_fit(fits, ktab, outputs, style=None):
-    """Figure 4: 2 gamma against alpha^2, one series per n, with the k regressions.
+    """Figure 4: 2 gamma against alpha^2, one series per n, with the paper's k.
 
     The series of all n lie on one another at this scale (2 gamma depends on
     n by less than a per cent), so a lower panel shows 2 gamma / (1 - alpha^2)
     (each point's own k) with its error bar; the series are offset sideways
-    by a fraction of the alpha^2 spacing so that each n is seen.
+    by a fraction of the alpha^2 spacing so that each n is seen.  The paper's
+    single k per n (a slope through the origin) differs between the n by
+    less than a line width here, so the top panel draws the lowest and the
+    highest of them as a band, not one line per n (figure 5 has each).
     """
+    from matplotlib.lines import Line2D
+
     fig, (ax, low) = figure(2, 1, figsize=(6.8, 5.6), sharex=True, gridspec_kw={"height_ratios": (1.6, 1)})
     ns = sorted(fits["n"].unique())
     cols = colours(len(ns), (style or {}).get("cmap", "viridis"))
@@ -130,36 +156,43 @@ def haff_fit(fits, ktab, outputs, style=None):
     a2s = np.sort((fits["alpha"] ** 2).unique())
     step = float(np.min(np.diff(a2s))) if a2s.size > 1 else 0.05
     width = 0.7 * step  # the n series share 70% of the smallest alpha^2 gap
+    handles = []
     for i, (n, col) in enumerate(zip(ns, cols)):
         g = fits[fits["n"] == n].sort_values("alpha")
-        kr = ktab[ktab["n"] == n].iloc[0]
         dx = (i - (len(ns) - 1) / 2) * width / max(len(ns) - 1, 1)
         x = g["alpha"].values ** 2 + dx
         c = 1 - g["alpha"].values ** 2
-        ax.plot(x, g["two_gamma"], "o", ms=3.2, color=col, label=f"n = {n:,}: the paper's k = {kr['k']:.4f} ± {kr['k_se']:.4f}")
-        ax.plot(a2, kr["k"] * (1 - a2), color=col, lw=0.7)
+        ax.plot(x, g["two_gamma"], "o", ms=3.2, color=col, zorder=3)
         low.errorbar(x, g["two_gamma"] / c, yerr=g["two_gamma_se"] / c, fmt="o", ms=2.6, color=col, capsize=1.8, elinewidth=0.9, mew=0.9)
-    ax.plot(a2, K_GAUSSIAN * (1 - a2), "k--", lw=1, label=f"Haff, k = {K_GAUSSIAN:g}: 2γ = 1 − α²")
-    ax.plot(a2, K_UNIFORM * (1 - a2), "k:", lw=1, label=f"molecular chaos, uniform start: k = {K_UNIFORM:g}")
-    low.axhline(K_GAUSSIAN, color="k", ls="--", lw=1)
-    low.axhline(K_UNIFORM, color="k", ls=":", lw=1)
+        handles.append(Line2D([], [], ls="none", marker="o", ms=3.2, color=col, label=f"n = {n:,}"))
+    k_lo, k_hi = float(ktab["k"].min()), float(ktab["k"].max())
+    ax.fill_between(a2, k_lo * (1 - a2), k_hi * (1 - a2), color="0.55", alpha=0.6, lw=0.8, zorder=2)
+    handles.append(_band_patch("0.55", f"the paper's k, one per n\n(slope through the origin):\n{k_lo:.4f} … {k_hi:.4f} (figure 5)"))
+    ax.plot(a2, K_GAUSSIAN * (1 - a2), "k--", lw=1)
+    ax.plot(a2, K_UNIFORM * (1 - a2), "k:", lw=1)
+    handles.append(Line2D([], [], color="k", ls="--", lw=1, label=f"Haff, k = {K_GAUSSIAN:g}: 2γ = 1 − α²"))
+    handles.append(Line2D([], [], color="k", ls=":", lw=1, label=f"uniform start's initial\nrate: k = {K_UNIFORM:g}"))
     ax.set_ylabel("2γ  (fitted: ln T = ln T0 − 2γτ)")
     ax.set_xlim(max(0, lo - 0.05), 1.0)
     ax.set_ylim(0, 1.1 * float((fits["two_gamma"] + fits["two_gamma_se"]).max()))
     kp = fits["two_gamma"] / (1 - fits["alpha"] ** 2)
     ke = fits["two_gamma_se"] / (1 - fits["alpha"] ** 2)
-    top = max(K_GAUSSIAN, float((kp + ke).max()))
+    # the panel spans the points and the uniform start's k; Haff's k = 1 is drawn only if it falls inside
+    top = max(K_UNIFORM, float((kp + ke).max()))
     bottom = min(K_UNIFORM, float((kp - ke).min()))
     pad = 0.08 * (top - bottom)
     low.set_ylim(bottom - pad, top + pad)
+    low.axhline(K_UNIFORM, color="k", ls=":", lw=1)
+    if top + pad >= K_GAUSSIAN:
+        low.axhline(K_GAUSSIAN, color="k", ls="--", lw=1)
+        low.set_title("each point's own k", fontsize=8)
+    else:
+        low.set_title(f"each point's own k (Haff's k = {K_GAUSSIAN:g} lies above this panel)", fontsize=8)
     low.set_ylabel("2γ / (1 − α²) ± se")
     low.set_xlabel(f"α²  (series offset sideways by n, within ±{width / 2:.2g})")
     d0, d1 = float(fits["depth_start"].iloc[0]), float(fits["depth_end"].iloc[0])
-    # the lines and legend values are the paper's single k per n (slope through the origin, weights from each
-    # point's own seeds): a comparison only; its error is under-reported (calibration scene), k_alpha is in figure 5
-    ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse;\n"
-                 "lines: the paper's k (slope through the origin, its own weights: for comparison; see figure 5)", fontsize=8)
-    _outside_legend(ax)
+    ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse", fontsize=8)
+    _outside_legend(ax, handles)
     save(fig, outputs)
 
 

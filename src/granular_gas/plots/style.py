@@ -25,12 +25,13 @@ RC = {
 }
 
 
-def colours(k, cmap="viridis"):
-    """``k`` colours from a perceptually uniform map (ends trimmed)."""
+def colours(k, cmap="viridis", span=(0.1, 0.85)):
+    """``k`` colours from a perceptually uniform map, evenly over ``span`` of it (ends trimmed)."""
     m = plt.get_cmap(cmap)
     if k == 1:
         return [m(0.35)]
-    return [m(0.1 + 0.75 * i / (k - 1)) for i in range(k)]
+    lo, hi = span
+    return [m(lo + (hi - lo) * i / (k - 1)) for i in range(k)]
 
 
 # Set to a list to keep every saved figure open and appended to it (tests

@@ -35,7 +35,7 @@ def compute(data):
         for tau in t["tau"].values:
             h = sum(r["histogram"].sel(histogram_tau=tau).values.astype(float) for r in runs if tau in r["histogram_tau"].values)
             dists.append(pd.DataFrame({"alpha": alpha, "tau": float(tau), "c": runs[0]["c"].values,
-                                       "density": h / (h.sum() * np.diff(edges))}))
+                                       "density": h / (h.sum() * np.diff(edges)), "grains": int(h.sum())}))
     return {"shape": pd.concat(tables, ignore_index=True), "distributions": pd.concat(dists, ignore_index=True)}
 
 
