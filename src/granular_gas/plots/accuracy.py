@@ -138,8 +138,9 @@ def regularization(table, curves, sizes, outputs):
             for model, mk in (("tc", "o-"), ("cutoff", "s--")):
                 s = t[t["model"] == model].sort_values("parameter")
                 for kc, colour in zip(kcols, kc_colours):
-                    ax.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=4, capsize=2, color=colour,
-                                mfc="white" if model == "cutoff" else colour,
+                    # the cutoff's markers hollow and larger: where both models agree both stay visible
+                    ax.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=6.5 if model == "cutoff" else 4, capsize=2,
+                                color=colour, mfc="none" if model == "cutoff" else colour, mew=1.1,
                                 label=f"{model}: {kc.replace('kurtosis_tau', 'kurtosis at τ = ')}")
             ax.axhline(3, color="k", lw=0.6, ls=":", label="Gaussian: 3")
             ax.set_xscale("log")
@@ -152,7 +153,8 @@ def regularization(table, curves, sizes, outputs):
         handles = []
         for model, mk, colour in (("tc", "o-", "tab:blue"), ("cutoff", "s--", "tab:orange")):
             s = t[t["model"] == model].sort_values("parameter")
-            h = ax.errorbar(s["parameter"], s["final_ln_T_rel"], yerr=s["final_ln_T_rel_se"], fmt=mk, ms=4, capsize=2, color=colour,
+            h = ax.errorbar(s["parameter"], s["final_ln_T_rel"], yerr=s["final_ln_T_rel_se"], fmt=mk, ms=6.5 if model == "cutoff" else 4,
+                            capsize=2, color=colour, mfc="none" if model == "cutoff" else colour, mew=1.1,
                             label=f"{model}: final ln(T/T0) ± se")
             handles.append(h)
             ax2.semilogx(s["parameter"], 100 * s["regularized_fraction"], mk[0] + ":", color=colour, alpha=0.45, ms=3)

@@ -83,7 +83,9 @@ def chaos(rates, preds, onsets, outputs):
         ax.axhline(K_UNIFORM, color="0.4", ls=":", lw=0.9)
         ax.set_ylabel("cooling rate / (1 − α²)")
         ax.set_title(f"α = {a:g}")
-        ok = np.isfinite(r["measured"].values)
+        tm = r["tau_mid"].values
+        ok = np.isfinite(r["measured"].values) & (r["tau"].values > tm.min()) & (r["tau"].values < tm.max())
+        ok[np.flatnonzero(ok)[-1:]] = False  # the last interval of a run that ended inside it is partial
         at = np.interp(r["tau"].values[ok], r["tau_mid"].values, r["collision_average"].values)
         low.plot(r["tau"].values[ok], (at - r["measured"].values[ok]) / c, color="tab:orange", lw=1.0)
         low.axhline(0.0, color="k", lw=0.6)
