@@ -46,10 +46,10 @@ def build(study, tables, out):
         yield from zip(outputs, figs)
 
 
-def assert_clean(study, tables, out):
+def assert_clean(study, tables, out, hidden=True):
     found = []
     for key, fig in build(study, tables, out):
-        found += [f"{key}: {p}" for p in checks.problems(fig)]
+        found += [f"{key}: {p}" for p in checks.problems(fig, hidden=hidden)]
     assert not found, "\n".join(found)
 
 
@@ -210,7 +210,8 @@ def many_taus(distributions, taus=(0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100)
 def test_figure_7_with_twelve_tau_has_a_clean_layout(quick_tables, tmp_path):
     tables = quick_tables("velocity")
     tables["distributions"] = many_taus(tables["distributions"])
-    assert_clean("velocity", tables, tmp_path)
+    # the twelve tau are copies of the quick run's five, drawn on one another by construction: layout only
+    assert_clean("velocity", tables, tmp_path, hidden=False)
 
 
 def test_figure_6_draws_every_positive_gap_where_it_is(tmp_path):

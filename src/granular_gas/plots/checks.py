@@ -345,9 +345,10 @@ def empty_ranges(fig, legend_refs=True):
     return out
 
 
-def problems(fig):
-    """Every layout problem of ``fig`` (drawn first), as sentences."""
+def problems(fig, hidden=True):
+    """Every layout problem of ``fig`` (drawn first), as sentences; ``hidden=False``
+    leaves out hidden lines and markers (for figures drawn from copies of one data set)."""
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     return (legend_overlaps(fig, renderer) + legend_text_overlaps(fig, renderer) + tick_collisions(fig, renderer)
-            + hidden_lines(fig) + empty_ranges(fig))
+            + (hidden_lines(fig) if hidden else []) + empty_ranges(fig))
