@@ -56,13 +56,15 @@ def render(s):
 # str.format, e.g. {figures[clusters][min_grains]})
 CAPTIONS = {
     "molecular_chaos": (
-        "The molecular-chaos test on a ring: the measured cooling rate ``-d ln T/d tau`` "
-        "(centred difference of the ensemble mean), the collision average "
-        "``(1 - alpha^2) R`` with ``R = <g^2>/(4T)`` over the collisions (exact energy "
-        "bookkeeping) and the prediction ``(1 - alpha^2) <|g|^3>/(4T <|g|>)`` with g the "
-        "difference of two independent velocities drawn from the distribution measured "
-        "at the same tau.  All three are shown divided by ``1 - alpha^2``.  Vertical "
-        "lines: collapse onsets of the seeds."
+        'The molecular-chaos test on a ring: the measured cooling rate ``-d ln T/d tau`` (centred '
+        'difference of the ensemble mean; black line), the collision average ``(1 - alpha^2) R`` with ``R'
+        ' = <g^2>/(4T)`` over the collisions of each interval (exact energy bookkeeping; open circles, a '
+        'subset of the intervals) and the prediction ``(1 - alpha^2) <|g|^3>/(4T <|g|>)`` with g the '
+        'difference of two independent velocities drawn from the distribution measured at the same tau '
+        "(squares). All three are shown divided by ``1 - alpha^2``; dotted: 0.9, the uniform start's rate"
+        " from kinetic theory. The lower panels show the collision average (at the measured rate's tau) "
+        'minus the measured rate, which agree to within the line width above. Vertical lines: collapse '
+        'onsets of the seeds.'
     ),
 }
 

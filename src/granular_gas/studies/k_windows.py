@@ -58,11 +58,11 @@ def render(s):
 # str.format, e.g. {figures[clusters][min_grains]})
 CAPTIONS = {
     "k_windows": (
-        "k against n for the uniform and the Gaussian start, with walls and on a ring, "
-        "for three fit windows set in advance as ranges of the cooling depth ln(T0/T) "
-        "of the ensemble mean (each also ending before any seed's collapse).  Kinetic "
-        "theory under molecular chaos gives k = 0.9 at the start for the uniform "
-        "distribution and k = 1 for a Gaussian one."
+        'k against n for the uniform and the Gaussian start, with walls and on a ring, for three fit '
+        'windows set in advance as ranges of the cooling depth ln(T0/T) of the ensemble mean (each also '
+        "ending before any seed's collapse). The four series are offset sideways in n (the axis label "
+        'gives by how much), each panel has its own k range. Kinetic theory under molecular chaos gives k'
+        ' = 0.9 at the start for the uniform distribution (dotted) and k = 1 for a Gaussian one (dashed).'
     ),
 }
 

@@ -108,15 +108,15 @@ def render(s):
 # str.format, e.g. {figures[clusters][min_grains]})
 CAPTIONS = {
     "regularization_convergence": (
-        "The figure-6 (cluster, top row) and figure-7 (velocity, bottom row) scenes rerun "
-        "for several t_c (TC model, solid) and delta (velocity cutoff, dashed).  Left: "
-        "ln(T/T0) against tau, mean over seeds.  Middle, top: the fraction of "
-        "clusters at least a given size at the end (colours as in the ln T panel); middle, bottom: the kurtosis of the "
-        "velocity distribution at two tau against t_c or delta (dotted: the Gaussian's "
-        "3).  Right: the final ln(T/T0) with its standard error over seeds against t_c "
-        "or delta, and (faint, right axis) the percentage of collisions made elastic. "
-        "A red cross at the foot of a right panel, where present, marks a value missing "
-        "because some seeds collapsed."
+        'The figure-6 (cluster, top row) and figure-7 (velocity, bottom row) scenes rerun for several t_c'
+        ' (TC model, solid) and delta (velocity cutoff, dashed). Left: ln(T/T0) against tau, mean over '
+        'seeds, each later line thinner so that curves that coincide show as nested stripes. Middle, top:'
+        ' the fraction of clusters at least a given size at the end (colours and widths as in the ln T '
+        'panel); middle, bottom: the kurtosis of the velocity distribution at two tau against t_c or '
+        "delta (dotted: the Gaussian's 3). Right: the final ln(T/T0) with its standard error over seeds "
+        "against t_c or delta, and (faint, in each model's colour, right axis) the percentage of "
+        'collisions made elastic. A red cross at the foot of a right panel, where present, marks a value '
+        'missing because some seeds collapsed.'
     ),
 }
 

@@ -35,7 +35,7 @@ def compute(data):
         for tau in t["tau"].values:
             h = sum(r["histogram"].sel(histogram_tau=tau).values.astype(float) for r in runs if tau in r["histogram_tau"].values)
             dists.append(pd.DataFrame({"alpha": alpha, "tau": float(tau), "c": runs[0]["c"].values,
-                                       "density": h / (h.sum() * np.diff(edges))}))
+                                       "density": h / (h.sum() * np.diff(edges)), "grains": int(h.sum())}))
     return {"shape": pd.concat(tables, ignore_index=True), "distributions": pd.concat(dists, ignore_index=True)}
 
 
@@ -62,10 +62,14 @@ def render(s):
 # str.format, e.g. {figures[clusters][min_grains]})
 CAPTIONS = {
     "velocity_shape": (
-        "The distribution of c = v/sqrt(T) at equal cooling stages for several alpha: "
-        "its kurtosis (uniform 1.8, Gaussian 3), a bimodality ratio P(0)/max P (below "
-        "1 when two symmetric peaks form), and the distributions at a cooling depth of "
-        "about 1.5 e-folds."
+        'The distribution of c = v/sqrt(T) at equal cooling stages for several alpha: its kurtosis '
+        '(uniform 1.8, Gaussian 3), a bimodality ratio P(0)/max P (below 1 when two symmetric peaks '
+        'form), and the distributions at a cooling depth of about 1.5 e-folds. The alphas are offset '
+        'slightly in depth (the axis label gives by how much), as all start from the same state. A '
+        "histogram's P(0)/max P is below 1 from counting noise alone (the largest of many noisy bins lies"
+        ' above their mean): the grey band is the central 95% of the values that histograms of one flat '
+        "top (the uniform start's shape, no second peak) with as many grains give: values in or near it, "
+        'as those at depth 0 (the uniform start itself), are not evidence of two peaks.'
     ),
 }
 
