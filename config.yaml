@@ -160,15 +160,16 @@ ensembles:
     length_per_grain: 1.0
     alpha: [0.95]
     n: [30000]
-    grains_per_point: 240000
+    grains_per_point: 960000       # 32 seeds: the tail fraction P(|c| > 3) varies several-fold between seeds
     min_seeds: 4
     tau_end: 100
     regularization: tc
     t_c: 1.0e-8                    # as for figure 6: inside the plateau of the regularisation study
     record:
       temperature: {points: 201}
-      histogram: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]
-      moments: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]   # kurtosis from the grains
+      # every tau: figure 7 reads each seed at equal physical time, between two records
+      histogram: {points: 101}
+      moments: {points: 101}       # kurtosis from the grains
       histogram_bins: 80
       histogram_range: 4.0
 
@@ -180,7 +181,9 @@ haff_fit:
 figures:
   temperature: {ensemble: haff, n: 10000}     # figures 2 and 3
   clusters: {ensemble: cluster, seed: 0, gap_fraction: 0.1, min_grains: 10}
-  velocity: {ensemble: velocity}
+  # figure 7 at these physical times t omega0 (initial collision times; the
+  # clock stalls at about 390-420 in this case), and at each seed's stall
+  velocity: {ensemble: velocity, t_omega0: [0, 5, 10, 20, 40, 70, 100, 150, 200, 250, 300], tail_cut: 3.0}
   style: {cmap: viridis}
 
 # -- how far to trust each number, and what it costs ---------------------------

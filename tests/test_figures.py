@@ -122,19 +122,20 @@ def test_figure_4_separates_the_n_series(tmp_path):
         assert len(np.unique(points, axis=0)) == len(points), "two n series share points: dodge them"
 
 
-def many_taus(distributions, taus=(0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100)):
-    """The quick preset's distributions, relabelled to the default run's twelve tau."""
-    have = sorted(distributions["tau"].unique())
+def many_taus(distributions, times=(0, 5, 10, 20, 40, 70, 100, 150, 200, 250, 300)):
+    """The quick preset's distributions, relabelled to the default run's eleven times and its stall."""
+    equal_t = distributions[distributions["state"] == "t"]
+    have = sorted(equal_t["t_omega0"].unique())
     parts = []
-    for i, tau in enumerate(taus):
-        d = distributions[distributions["tau"] == have[min(i * len(have) // len(taus), len(have) - 1)]].copy()
-        d["tau"] = float(tau)
+    for i, when in enumerate(times):
+        d = equal_t[equal_t["t_omega0"] == have[min(i * len(have) // len(times), len(have) - 1)]].copy()
+        d["t_omega0"] = float(when)
         parts.append(d)
-    return pd.concat(parts, ignore_index=True)
+    return pd.concat(parts + [distributions[distributions["state"] != "t"]], ignore_index=True)
 
 
 @pytest.mark.workflow
-def test_figure_7_with_twelve_tau_has_a_clean_layout(quick_tables, tmp_path):
+def test_figure_7_with_eleven_times_and_the_stall_has_a_clean_layout(quick_tables, tmp_path):
     tables = quick_tables("velocity")
     tables["distributions"] = many_taus(tables["distributions"])
     assert_clean("velocity", tables, tmp_path)

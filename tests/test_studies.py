@@ -87,25 +87,94 @@ def test_clusters_finds_the_planted_clusters_and_the_time_past_collapse():
     assert "2.0 clusters per run holding 7%" in clusters.render(s)
 
 
-def test_velocity_pools_densities_that_integrate_to_one_and_reads_a_uniform_kurtosis():
-    edges = np.linspace(-2, 2, 41)
+def _velocity_run(seed, speed, stall_tau=None, n=1000):
+    """A figure-7 run whose t omega0 = speed * tau and whose state at t omega0 = s has
+    s grains per thousand beyond |c| = 3 and a kurtosis 1.8 + 0.01 s (records at tau = 0 ... 10)."""
+    edges = np.linspace(-4, 4, 81)
     c = 0.5 * (edges[1:] + edges[:-1])
-    uniform = np.where(np.abs(c) < math.sqrt(3), 25, 0)  # uniform on [-sqrt 3, sqrt 3]: unit variance
-    runs = [run(s, n=int(uniform.sum()), histogram=(("histogram_tau", "c"), np.stack([uniform, uniform])),
-                histogram_tau_coord=("histogram_tau", [0.0, 5.0]), c_coord=("c", c), c_edge_coord=("c_edge", edges),
-                tau=[0.0, 5.0], ln_T=[0.0, -1.0], t=[1e-300, 1.0],
-                c2=("moments_tau", [1.0, 1.0]), c4=("moments_tau", [1.8, 2.0 + 0.1 * s]), moments_tau_coord=("moments_tau", [0.0, 5.0]))
-            for s in range(3)]
-    tables = velocity.compute({"runs": runs})
+    tau = np.arange(11.0)
+    s = speed * tau
+    counts = np.zeros((tau.size, c.size), int)
+    counts[:, 75] = s.astype(int)           # the bin [3.5, 3.6]: beyond the cut
+    counts[:, 40] = n - s.astype(int)       # the rest at c = 0.05
+    attrs = {"slow_collapse_detected": int(stall_tau is not None)}
+    if stall_tau is not None:
+        attrs.update(slow_collapse_tau=float(stall_tau), slow_collapse_t=float(speed * stall_tau * 1.5))
+    r = run(seed, n=n, tau=tau, ln_T=-0.1 * tau, t=1.5 * s,  # omega0 = 2/3 for L = n, uniform start
+            histogram=(("histogram_tau", "c"), counts), histogram_below=("histogram_tau", np.zeros(tau.size, int)),
+            histogram_above=("histogram_tau", np.zeros(tau.size, int)), histogram_tau_coord=("histogram_tau", tau),
+            c_coord=("c", c), c_edge_coord=("c_edge", edges),
+            c2=("moments_tau", np.ones(tau.size)), c4=("moments_tau", 1.8 + 0.01 * s), moments_tau_coord=("moments_tau", tau))
+    r.attrs.update(attrs)
+    return r
+
+
+def test_velocity_reads_every_seed_at_equal_physical_time_up_to_its_stall(tmp_path):
+    # seed 0: t omega0 = tau (no stall); seed 1: t omega0 = 2 tau, its clock stalls at tau = 8 (t omega0 = 16)
+    runs = [_velocity_run(0, 1.0), _velocity_run(1, 2.0, stall_tau=8.0)]
+    tables = velocity.compute({"runs": runs}, t_omega0=[5.0, 15.0, 18.0], tail_cut=3.0)
+    m = tables["moments"].set_index(["state", "t_omega0"])
+    # t omega0 = 5 is a record of seed 0 and lies between two records of seed 1: both read 5 per thousand
+    assert m.loc[("t", 5.0), "seeds"] == 2
+    assert m.loc[("t", 5.0), "tail"] == pytest.approx(0.005) and m.loc[("t", 5.0), "tail_se"] == pytest.approx(0.0, abs=1e-15)
+    assert m.loc[("t", 5.0), "kurtosis"] == pytest.approx(1.85)
+    # seed 0 ends at t omega0 = 10: later times have seed 1 only, past its stall at 18
+    assert m.loc[("t", 15.0), "seeds"] == 1 and m.loc[("t", 15.0), "seeds_past_stall"] == 0
+    assert m.loc[("t", 15.0), "tail"] == pytest.approx(0.015)
+    assert m.loc[("t", 18.0), "seeds_past_stall"] == 1
+    stall = tables["moments"][tables["moments"]["state"] == "stall"].iloc[0]
+    assert stall["seeds"] == 1 and stall["t_omega0"] == pytest.approx(16.0) and stall["tail"] == pytest.approx(0.016)
+    runs_table = tables["runs"].set_index("seed")
+    assert runs_table.loc[1, "t_advance_after_stall"] == pytest.approx(20.0 / 16.0 - 1)
+    assert not np.isfinite(runs_table.loc[0, "stall_t_omega0"])
     d = tables["distributions"]
-    for _, g in d.groupby("tau"):
+    for _, g in d.groupby(["state", "t_omega0"]):
         assert float(np.sum(g["density"] * (g["c_hi"] - g["c_lo"]))) == pytest.approx(1.0)
-        assert (g["seeds"] == 3).all()
     s = velocity.summarise(tables)
-    # the kurtosis is that of the grains' own moments, mean over seeds with its se
-    assert s["tau"] == [0.0, 5.0]
-    assert s["kurtosis"] == pytest.approx([KURTOSIS_UNIFORM, 2.1]) and s["kurtosis_se"][1] == pytest.approx(0.1 / math.sqrt(3))
-    assert "2.100 ± 0.058 (τ = 5)" in velocity.render(s)
+    text = velocity.render(s)
+    assert "| at equal t | 5 | 2 (0) | 1.850 ± 0.000 | 0.500 ± 0.000 |" in text
+    assert "in 1 of 2 seeds, at t ω0 = 16 … 16" in text and "advances by only 25 … 25%" in text
+    velocity.plot(tables, {"fig7": [tmp_path / "fig7.png"]}, {})
+    assert (tmp_path / "fig7.png").stat().st_size > 10_000
+
+
+def test_tail_fraction_counts_the_grains_beyond_the_cut_and_outside_the_histogram():
+    from granular_gas.analysis.distributions import tail_fraction
+
+    rng = np.random.default_rng(3)
+    c = 1.3 * rng.standard_normal(20000)  # wide: some grains beyond the histogram's range 4
+    edges = np.linspace(-4, 4, 81)
+    counts, _ = np.histogram(c, edges)
+    below, above = int(np.sum(c < -4)), int(np.sum(c > 4))
+    assert below > 0 and above > 0
+    for cut in (1.0, 3.0, 3.5):
+        assert tail_fraction(counts, below, above, edges, c.size, cut) == pytest.approx(np.mean(np.abs(c) > cut), abs=1e-12)
+    with pytest.raises(ValueError, match="tail_cut must be a positive bin edge"):
+        tail_fraction(counts, below, above, edges, c.size, 3.05)
+
+
+def test_tail_excess_against_a_gaussian_with_its_error_over_seeds():
+    from granular_gas.analysis.distributions import gaussian_tail, tail_excess
+
+    g = math.erfc(3 / math.sqrt(2))
+    assert gaussian_tail(3.0) == pytest.approx(0.0026998, rel=1e-4)
+    # 32 seeds at g + d +- e: mean g + d, se = e sqrt(32/31) / sqrt(32) = e / sqrt(31)
+    e, d = 0.001, 0.0006
+    r = tail_excess([g + d + e * (-1) ** k for k in range(32)], 3.0)
+    assert r["tail"] == pytest.approx(g + d) and r["tail_se"] == pytest.approx(e / math.sqrt(31)) and r["seeds"] == 32
+    assert r["tail_z"] == pytest.approx(d / (e / math.sqrt(31))) and r["wings"] == "wider"
+    assert tail_excess([g - d + e * (-1) ** k for k in range(32)], 3.0)["wings"] == "narrower"
+    assert tail_excess([g + 0.1 * d + e * (-1) ** k for k in range(32)], 3.0)["wings"] == "Gaussian-like"
+    # Gaussian grains: P(|c| > 3) per seed from 32 seeds of 30,000 grains agrees with erfc(3/sqrt 2)
+    rng = np.random.default_rng(7)
+    fractions = []
+    for _ in range(32):
+        v = rng.standard_normal(30000)
+        fractions.append(float(np.mean(np.abs(v / np.sqrt(np.mean(v * v))) > 3)))
+    r = tail_excess(fractions, 3.0)
+    assert abs(r["tail_z"]) < 3 and r["tail_se"] == pytest.approx(math.sqrt(g * (1 - g) / 30000 / 32), rel=0.3)
+    # uniform grains have no tail at all: every seed 0, narrower than a Gaussian's
+    assert tail_excess([0.0] * 8, 3.0)["wings"] == "narrower"
 
 
 def test_k_windows_gives_the_exact_k_in_every_window():

@@ -137,9 +137,16 @@ properties:
         type: object
         additionalProperties: false
         required: [ensemble]
-        description: Figure 7 (velocity distributions over tau, pooled over seeds).
+        description: Figure 7 (velocity distributions at equal physical time, pooled over seeds).
         properties:
           ensemble: {type: string}
+          t_omega0:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 0}
+            default: [0, 10, 30, 100, 300]
+            description: "The physical times of the distributions, in initial collision times t omega0 (increasing); each seed's state at its clock stall is added."
+          tail_cut: {type: number, exclusiveMinimum: 0, default: 3.0, description: "The tail fraction is P(|c| > tail_cut), c = v/sqrt(T); a bin edge of the ensemble's histograms."}
       style:
         type: object
         description: Look of the figures only (changing it reruns no simulation).

@@ -29,8 +29,8 @@ ensembles:
     min_seeds: 2
     tau_end: 40
     record:
-      histogram: [0, 5, 10, 20, 40]
-      moments: [0, 5, 10, 20, 40]
+      histogram: {points: 41}
+      moments: {points: 41}
   ladder: {n: [100, 1000], min_seeds: 3}
   ladder_gauss: {n: [100, 1000], min_seeds: 3}
   chaos: {n: [10000], min_seeds: 2}
@@ -38,6 +38,7 @@ ensembles:
   shape: {alpha: [0.9, 0.99], n: [5000], min_seeds: 2}
 figures:
   temperature: {n: 1000}
+  velocity: {t_omega0: [0, 10, 30, 60]}
 stiff:
   budget: {max_events: 2000000}
 calibration: {replicates: 12, n: [300, 1000]}

@@ -81,6 +81,7 @@ rule velocity:
     params:
         step="compute",
         study="velocity",
+        options=dict(t_omega0=config["figures"]["velocity"]["t_omega0"], tail_cut=config["figures"]["velocity"]["tail_cut"]),
         code=gs.digest("velocity", "compute"),
     localrule: True
     run:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 import xarray as xr
@@ -66,3 +68,119 @@ def grain_kurtosis(runs):
         else:
             rows.append({"tau": tau, "seeds": len(have), "kurtosis": float(m4[0] / m2[0] ** 2), "kurtosis_se": np.nan})
     return pd.DataFrame(rows, columns=["tau", "seeds", "kurtosis", "kurtosis_se"])
+
+
+# -- at equal physical time ------------------------------------------------------
+
+
+def gaussian_tail(cut):
+    """P(|c| > cut) of a standard Gaussian: erfc(cut / sqrt 2) (0.0027 at cut = 3)."""
+    return math.erfc(float(cut) / math.sqrt(2.0))
+
+
+def tail_fraction(counts, below, above, edges, n, cut):
+    """Fraction of the n grains with |c| > ``cut`` from a histogram of c on ``edges``
+    (``below``/``above``: grains outside the histogram's range, counted as beyond).
+
+    ``cut`` must be a bin edge (within 1e-9 of one), so that no bin is split; a
+    ValueError names it otherwise.  ``counts``: (..., bins); returns shape (...).
+    """
+    edges = np.asarray(edges, float)
+    if not (0 < cut < edges[-1]) or np.min(np.abs(edges - cut)) > 1e-9 * max(1.0, cut) or np.min(np.abs(edges + cut)) > 1e-9 * max(1.0, cut):
+        raise ValueError(f"figures.velocity.tail_cut must be a positive bin edge of the histogram inside its range "
+                         f"(edges {edges[0]:g} ... {edges[-1]:g}, step {edges[1] - edges[0]:g}); got {cut!r}")
+    outside = (edges[1:] <= -cut + 1e-9) | (edges[:-1] >= cut - 1e-9)
+    counts = np.asarray(counts, float)
+    return (counts[..., outside].sum(axis=-1) + np.asarray(below, float) + np.asarray(above, float)) / float(n)
+
+
+def _bracket(t, target):
+    """(k, w): ``target`` lies between t[k] and t[k + 1] at fraction w (t increasing; None outside)."""
+    if not (t[0] <= target <= t[-1]):
+        return None
+    k = int(np.searchsorted(t, target, side="right")) - 1
+    k = min(max(k, 0), t.size - 2)
+    dt = t[k + 1] - t[k]
+    return k, (float((target - t[k]) / dt) if dt > 0 else 0.0)
+
+
+def seed_states(run, t_omega0, cut):
+    """The velocity distribution of one run at the physical times ``t_omega0``
+    (in initial collision times), at its clock's stall, and at its end.
+
+    Histograms and moments are recorded on a tau grid; each quantity is
+    interpolated linearly in t between the two records around the target (on
+    a grid of 1 tau that is a step of at most a few per cent of t before the
+    stall).  Returns {"states": [dict per state], "stall_t_omega0", "end_t_omega0"};
+    a state has label, t_omega0, reached, past_stall, density (bins), kurtosis
+    <c^4>/<c^2>^2, c2, c4 and tail (P(|c| > cut)); NaN where the run did not reach it.
+    """
+    from .collapse import slow_onset
+    from .physics import initial_collision_frequency
+
+    w0 = initial_collision_frequency(run.attrs)
+    n = int(run.attrs["n"])
+    tau_rec, t_rec = np.asarray(run["tau"].values, float), np.asarray(run["t"].values, float)
+    htau = np.asarray(run["histogram_tau"].values, float)
+    ht = np.interp(htau, tau_rec, t_rec) * w0  # exact at record points
+    counts = np.asarray(run["histogram"].values, float)
+    width = np.diff(run["c_edge"].values)
+    tails = tail_fraction(counts, run["histogram_below"].values, run["histogram_above"].values, run["c_edge"].values, n, cut)
+    mtau = np.asarray(run["moments_tau"].values, float) if "moments_tau" in run.coords else np.array([])
+    mt = np.interp(mtau, tau_rec, t_rec) * w0
+    c2 = np.asarray(run["c2"].values, float) if mtau.size else mtau
+    c4 = np.asarray(run["c4"].values, float) if mtau.size else mtau
+    slow_tau, slow_t = slow_onset(run)
+    stall = slow_t * w0 if slow_t is not None else math.inf
+    end = float(ht[-1]) if ht.size else math.nan
+
+    def at(target, label):
+        s = {"label": label, "t_omega0": float(target), "reached": False, "past_stall": bool(target > stall * (1 + 1e-12)),
+             "density": np.full(width.size, np.nan), "tail": math.nan, "c2": math.nan, "c4": math.nan, "kurtosis": math.nan}
+        b = _bracket(ht, target) if ht.size > 1 else None
+        if b is not None:
+            k, w = b
+            s["reached"] = True
+            s["density"] = ((1 - w) * counts[k] + w * counts[k + 1]) / (n * width)
+            s["tail"] = float((1 - w) * tails[k] + w * tails[k + 1])
+        m = _bracket(mt, target) if mt.size > 1 else None
+        if m is not None:
+            k, w = m
+            s["c2"] = float((1 - w) * c2[k] + w * c2[k + 1])
+            s["c4"] = float((1 - w) * c4[k] + w * c4[k + 1])
+            s["kurtosis"] = s["c4"] / s["c2"] ** 2
+        return s
+
+    states = [at(float(s), "t") for s in t_omega0]
+    if math.isfinite(stall):
+        st = at(min(stall, end), "stall")
+        st["past_stall"] = False
+        states.append(st)
+    states.append(dict(at(end, "end"), past_stall=bool(end > stall)))
+    return {"states": states, "stall_t_omega0": stall, "end_t_omega0": end,
+            "stall_tau": float(slow_tau) if slow_tau is not None else math.nan}
+
+
+def mean_se(values):
+    """Mean, standard error over seeds (NaN for fewer than two) and count of the finite values."""
+    v = np.asarray([x for x in values if np.isfinite(x)], float)
+    if v.size == 0:
+        return math.nan, math.nan, 0
+    return float(v.mean()), (float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else math.nan), int(v.size)
+
+
+def tail_excess(tails, cut):
+    """P(|c| > cut) over seeds against the Gaussian's: a dict with the mean, its se
+    over seeds, the seeds, the Gaussian value, the excess (mean - Gaussian) in
+    units of the se (infinite if every seed has the same fraction), and the verdict: 'wider' / 'narrower' than a Gaussian's
+    tails if the excess is beyond 2 se either way, else 'Gaussian-like'."""
+    mean, se, count = mean_se(tails)
+    g = gaussian_tail(cut)
+    if math.isfinite(se) and se > 0:
+        z = (mean - g) / se
+    elif math.isfinite(se) and count > 1:  # every seed alike (no grain beyond the cut at all): the sign decides
+        z = math.copysign(math.inf, mean - g) if mean != g else 0.0
+    else:
+        z = math.nan
+    verdict = "wider" if z > 2 else "narrower" if z < -2 else "Gaussian-like" if math.isfinite(z) else "undetermined"
+    return {"tail": mean, "tail_se": se, "seeds": count, "gaussian": g, "tail_z": z, "wings": verdict}

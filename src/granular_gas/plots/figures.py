@@ -216,40 +216,49 @@ def clusters(snapshot, table, run, outputs, regularization_note, style=None):
     save(fig, outputs)
 
 
-def velocity_distributions(distributions, run, outputs, regularization_note, style=None):
-    """Figure 7: distributions of v/sqrt(T) at several tau, with a Gaussian of the same variance.
+def velocity_distributions(distributions, moments, runs, run, outputs, regularization_note, style=None):
+    """Figure 7: distributions of v/sqrt(T) at equal physical time t omega0, with a Gaussian of the same variance.
 
-    One panel per tau on linear axes, and below them every tau on one log
-    axis, where the tails (wider or narrower than the Gaussian) show.
+    One panel per time on linear axes, and one for each seed's state at its
+    clock's stall (after which t hardly advances: later tau show the same
+    frozen state); below them every state on one log axis, where the tails
+    show, and the kurtosis and the tail fraction P(|c| > cut) against t
+    omega0 with their standard errors over seeds, the stalls marked.
     """
     import matplotlib.pyplot as plt
 
+    from ..analysis.distributions import gaussian_tail
     from .style import RC
 
-    taus = sorted(distributions["tau"].unique())
-    k = len(taus)
+    shown = distributions[distributions["state"] != "end"]
+    keys = list(dict.fromkeys(zip(shown["state"], shown["t_omega0"])))
+    k = len(keys)
     cols = 4 if k > 6 else max(k, 1)
     rows = int(math.ceil(k / cols))
+    seeds_all = int(len(runs))
+    stall = runs["stall_t_omega0"][np.isfinite(runs["stall_t_omega0"])]
+
+    def title(state, when, seeds, past):
+        head = f"t ω0 = {when:.3g}" if state == "t" else f"at the stall (t ω0 ≈ {when:.3g})"
+        extra = [f"{seeds} seeds"] if seeds != seeds_all else []
+        if past:
+            extra.append(f"{past} past the stall")
+        return head + (f" ({', '.join(extra)})" if extra else "")
+
     with plt.rc_context(RC):  # axes take the shared look when they are made
-        fig = plt.figure(figsize=(2.0 * cols + 2.2, 1.55 * rows + 2.9), layout="constrained")
-        grid = fig.add_gridspec(rows + 1, cols, height_ratios=[1] * rows + [1.9])
-        first_seeds = int(distributions[distributions["tau"] == taus[0]]["seeds"].iloc[0]) if k else 0
+        fig = plt.figure(figsize=(2.0 * cols + 2.4, 1.55 * rows + 5.0), layout="constrained")
+        grid = fig.add_gridspec(rows + 2, cols, height_ratios=[1] * rows + [1.9, 1.6])
         gauss_peak = 1 / math.sqrt(2 * math.pi)
-        top = max(float(np.nanmax(distributions["density"].values)) if k else 0.0, gauss_peak)
+        top = max(float(np.nanmax(shown["density"].values)) if k else 0.0, gauss_peak)
         first = None
-        panels = []
-        for i in range(rows * cols):
-            if i >= k:
-                continue
+        for i, key in enumerate(keys):
             ax = fig.add_subplot(grid[i // cols, i % cols], sharex=first, sharey=first)
             first = first or ax
-            panels.append(ax)
-            d = distributions[distributions["tau"] == taus[i]]
+            d = shown[(shown["state"] == key[0]) & (shown["t_omega0"] == key[1])]
             c = d["c"].values
-            ax.step(c, d["density"].values, where="mid", color=colours(1)[0], lw=1.1)
+            ax.step(c, d["density"].values, where="mid", color="tab:red" if key[0] == "stall" else colours(1)[0], lw=1.1)
             ax.plot(c, np.exp(-0.5 * c**2) / math.sqrt(2 * math.pi), "k--", lw=0.8)
-            seeds = int(d["seeds"].iloc[0])
-            ax.set_title(f"τ = {taus[i]:g}" + ("" if seeds == first_seeds else f" ({seeds} seeds)"), fontsize=8, pad=2)
+            ax.set_title(title(key[0], key[1], int(d["seeds"].iloc[0]), int(d["seeds_past_stall"].iloc[0])), fontsize=7, pad=2)
             ax.set_ylim(0, top * 1.08)
             if i % cols:
                 ax.tick_params(labelleft=False)
@@ -259,23 +268,48 @@ def velocity_distributions(distributions, run, outputs, regularization_note, sty
                 ax.tick_params(labelbottom=False)
         tails = fig.add_subplot(grid[rows, :])
         tcols = colours(k, (style or {}).get("cmap", "viridis"))
-        for tau, colour in zip(taus, tcols):
-            d = distributions[distributions["tau"] == tau]
+        for key, colour in zip(keys, tcols):
+            d = shown[(shown["state"] == key[0]) & (shown["t_omega0"] == key[1])]
             dens = d["density"].values.astype(float)
-            tails.step(d["c"].values, np.where(dens > 0, dens, np.nan), where="mid", color=colour, lw=1.0, label=f"τ = {tau:g}")
+            label = f"t ω0 = {key[1]:.3g}" if key[0] == "t" else "at the stall"
+            tails.step(d["c"].values, np.where(dens > 0, dens, np.nan), where="mid", color="tab:red" if key[0] == "stall" else colour,
+                       lw=1.3 if key[0] == "stall" else 1.0, label=label)
         cc = np.linspace(float(distributions["c"].min()), float(distributions["c"].max()), 300) if k else np.linspace(-4, 4, 300)
         tails.plot(cc, np.exp(-0.5 * cc**2) / math.sqrt(2 * math.pi), "k--", lw=0.9, label="Gaussian")
         tails.set_yscale("log")
-        positive = distributions["density"][distributions["density"] > 0]
+        positive = shown["density"][shown["density"] > 0]
         if len(positive):
             tails.set_ylim(0.5 * float(positive.min()), 2 * top)
         tails.set_xlabel("v / √T")
         tails.set_ylabel("P (log)")
-        tails.set_title("the tails: every τ on a log scale", fontsize=8, pad=2)
+        tails.set_title("the tails: every state on a log scale", fontsize=8, pad=2)
         _outside_legend(tails, ncol=2 if k > 6 else 1, fontsize=7)
+        # the statistics against t, with the stalls marked
+        kurt = fig.add_subplot(grid[rows + 1, : max(cols // 2, 1)])
+        tail = fig.add_subplot(grid[rows + 1, max(cols // 2, 1):] if cols > 1 else grid[rows + 1, 0])
+        cut = float(moments["tail_cut"].iloc[0])
+        for state, marker, colour, lab in (("t", "o", colours(1)[0], "at equal t"), ("stall", "s", "tab:red", "at each seed's stall"),
+                                           ("end", "^", "0.4", "at τ_end (frozen)")):
+            m = moments[(moments["state"] == state) & (moments["seeds"] > 0)]
+            if not len(m):
+                continue
+            kurt.errorbar(m["t_omega0"], m["kurtosis"], yerr=m["kurtosis_se"], fmt=marker, ms=3, color=colour, capsize=2, lw=0.9, label=lab)
+            tail.errorbar(m["t_omega0"], 100 * m["tail"], yerr=100 * m["tail_se"], fmt=marker, ms=3, color=colour, capsize=2, lw=0.9, label=lab)
+        kurt.axhline(3.0, color="k", ls="--", lw=0.8)
+        kurt.axhline(1.8, color="k", ls=":", lw=0.8)
+        tail.axhline(100 * gaussian_tail(cut), color="k", ls="--", lw=0.8, label=f"Gaussian: {100 * gaussian_tail(cut):.2f}%")
+        for ax in (kurt, tail):
+            if len(stall):
+                ax.axvspan(float(stall.min()), float(stall.max()), color="tab:red", alpha=0.15, lw=0, label="clock stalls (slow collapse)")
+            ax.set_xlabel("t ω0 (initial collision times)")
+        kurt.set_ylabel("kurtosis ± se")
+        kurt.set_title("kurtosis ⟨c⁴⟩/⟨c²⟩² (dashed: Gaussian 3, dotted: uniform 1.8)", fontsize=7, pad=2)
+        tail.set_ylabel(f"P(|c| > {cut:g}) (%) ± se")
+        tail.set_title(f"wide wings? the tail fraction against a Gaussian's", fontsize=7, pad=2)
+        _outside_legend(tail, fontsize=6)
     fig.suptitle(
-        f"Figure 7: velocity distributions; α = {float(run['alpha']):g}, n = {int(run['n'])}, "
-        f"L = {float(run['length']):g}; dashed: Gaussian of the same variance\n{regularization_note}",
+        f"Figure 7: velocity distributions at equal physical time; α = {float(run['alpha']):g}, n = {int(run['n'])}, "
+        f"L = {float(run['length']):g}, {seeds_all} seeds; dashed: Gaussian of the same variance\n{regularization_note}",
         fontsize=8,
     )
     save(fig, outputs)
