@@ -121,9 +121,12 @@ ensembles:
     init: uniform
     length_per_grain: 1.0
     alpha: [0.5, 0.7, 0.9]
-    n: [100000]
+    # 10 seeds per alpha at n = 3*10^4 cost about what 3 at 10^5 did; about 100 clusters
+    # remain at t_end (the local exponent shows where that matters); n = 10^5 is in
+    # workflow/presets/checks.yaml
+    n: [30000]
     grains_per_point: 1
-    min_seeds: 3
+    min_seeds: 10
     collision_times: 10000         # t_end = 10^4 / omega0: two decades past 10 Haff times at alpha = 0.9
     tau_end: 100000                # a safety cap only, far above the tau the runs reach by t_end
     # Ben-Naim et al.'s own regularisation and the cheapest here: collisions
@@ -277,4 +280,5 @@ beyond:
     gap_fraction: 0.1              # clusters: separated by gaps > 0.1 L/n
     profile_grains: 10000
     sticky_points: 161
+    local_decades: 0.5             # the local exponent beta(t): slope over a sliding half-decade of t
   shape: shape

@@ -198,15 +198,14 @@ def test_chaos_rate_equals_the_prediction_when_both_are_exact():
     assert math.isnan(s["alphas"][0]["tau_parted"]) and s["alphas"][0]["initial_rate"] == pytest.approx(rate)
 
 
-def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent=BETA_STICKY):
-    """Ring runs with T/T0 = (t omega0)^(-beta) for t omega0 > 1, and snapshots and
+def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent=BETA_STICKY, offset=0.0):
+    """Ring runs with T/T0 = (t omega0)^(-beta - offset * seed) for t omega0 > 1, and snapshots and
     a final state of clusters of mass (t omega0)^mass_exponent: gaps of 1e-6
     inside, velocities constant per cluster in the pattern +1 +1 -1 -1 (no
     correlation between neighbouring clusters)."""
     omega0 = 2.0 / 3.0  # uniform start, L = n
     s = np.concatenate([[0.0], np.geomspace(1e-2, s_end / 2, 120)])
     tau = s.copy()  # tau = t omega0 here
-    ln_T = math.log(1 / 3) - beta * np.log(np.maximum(s, 1.0))
     snap_tau = np.array([10.0, 100.0, 1000.0])
 
     def state(sv):
@@ -219,6 +218,8 @@ def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent
 
     out = []
     for k in seeds:
+        b = beta + offset * k
+        ln_T = math.log(1 / 3) - b * np.log(np.maximum(s, 1.0))
         g_final, v_final = state(s_end)
         x_final = np.concatenate([[0.0], np.cumsum(g_final[:-1])])
         snaps = [state(v) for v in snap_tau]
@@ -226,27 +227,29 @@ def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent
                 gap=(("snapshot_tau", "pair"), np.stack([g for g, _ in snaps])), v=(("snapshot_tau", "grain"), np.stack([v for _, v in snaps])),
                 snapshot_tau_coord=("snapshot_tau", snap_tau), x_final=("grain", x_final), v_final=("grain", v_final),
                 zero_time_collisions=("tau", np.zeros(s.size, int)))
-        r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - beta * math.log(s_end),
+        r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - b * math.log(s_end),
                         "final_tau": s_end, "delta": delta})
         out.append(r)
     return out
 
 
-def _sticky_table(beta, seeds, n=20000, s_end=1e4):
+def _sticky_table(beta, seeds, n=20000, s_end=1e4, offset=0.0):
+    """The sticky gas with T/T0 = (t omega0)^(-beta - offset * seed) and cluster masses (t omega0)^(2/3)."""
     s = np.concatenate([[0.0], np.geomspace(1e-2, s_end, 61)])
     rows = []
     for k in seeds:
         mass = np.maximum(s, 1.0) ** BETA_STICKY
-        rows.append(pd.DataFrame({"n": n, "length": float(n), "seed": 100 + k, "omega0": 2 / 3, "t_omega0": s,
-                                  "T": (1 / 3) * np.maximum(s, 1.0) ** -beta, "clusters": np.round(n / mass).astype(int),
-                                  "mean_mass": mass, "cpu_seconds": 0.1}))
+        rows.append(pd.DataFrame({"n": n, "alpha": 0.7, "length": float(n), "seed": k, "omega0": 2 / 3, "t_omega0": s,
+                                  "T": (1 / 3) * np.maximum(s, 1.0) ** -(beta + offset * k), "clusters": np.round(n / mass).astype(int),
+                                  "mean_mass": mass, "correlation_mass": np.where(s >= 1, mass, np.nan), "cpu_seconds": 0.1}))
     return pd.concat(rows, ignore_index=True)
 
 
 def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     groups = [("cutoff", 1e-2, [_late_runs(0.7, 0.6, range(3)), _late_runs(0.9, BETA_STICKY, range(3))]),
               ("cutoff", 3e-3, [_late_runs(0.9, BETA_STICKY, range(3), delta=3e-3)])]
-    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, range(3))}, decades=2.0, min_haff_times=10.0)
+    # the sticky gas from the same states (seeds 0-2) and one of its own (seed 7: no partner)
+    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, [0, 1, 2, 7])}, decades=2.0, min_haff_times=10.0)
     e = tables["exponents"].set_index(["gas", "value", "alpha"], drop=False)
     assert len(e) == 4
     a = e.loc[("inelastic", 1e-2, 0.7)]
@@ -255,7 +258,13 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     assert a["start_haff_times"] == pytest.approx(100 * 0.51) and a["in_late_regime"]
     sticky = tables["exponents"][tables["exponents"]["gas"] == "sticky"].iloc[0]
     assert sticky["beta"] == pytest.approx(BETA_STICKY, rel=1e-9) and sticky["mass_exponent"] == pytest.approx(BETA_STICKY, rel=1e-9)
-    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9)
+    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9) and a["sticky_pairs"] == 3
+    assert sticky["seeds"] == 4
+    # beta over each decade of the window, and the local exponent: 0.6 wherever its window lies in t omega0 > 1
+    assert a["beta_decade0"] == pytest.approx(0.6, rel=1e-9) and a["beta_decade1"] == pytest.approx(0.6, rel=1e-9)
+    c07 = tables["curves"][(tables["curves"]["gas"] == "inelastic") & (tables["curves"]["alpha"] == 0.7)]
+    inside = c07[(c07["t_omega0"] > 10) & np.isfinite(c07["beta_local"])]
+    assert len(inside) > 20 and np.allclose(inside["beta_local"], 0.6, rtol=1e-9) and (inside["beta_local_seeds"] == 3).all()
     b = e.loc[("inelastic", 1e-2, 0.9)]
     # T t^(2/3) is flat at 1 for beta = 2/3: equal amplitudes
     assert b["amplitude"] == pytest.approx(1.0, rel=1e-6) and b["amplitude_over_sticky"] == pytest.approx(1.0, rel=1e-6)
@@ -272,7 +281,7 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     np.testing.assert_allclose(flat["compensated"], 1.0, rtol=1e-9)
     assert set(tables["profile"]["alpha"]) == {0.7, 0.9} and tables["profile"]["grain"].max() == 9999
     text = late.render(late.summarise(tables))
-    assert "0.600 ± 0.000" in text and "sticky gas" in text and "paired" in text
+    assert "0.600 ± 0.000" in text and "sticky gas" in text and "paired" in text and "-0.0667 ± 0.0000 (3)" in text
     # the figure, from the tables as the workflow stores them
     from granular_gas.studies.tables import read_csv, write_csv
 
@@ -282,6 +291,50 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     assert late.render(late.summarise(stored)) == text
     late.plot(stored, {"late_regime": [tmp_path / "late.png"]}, {})
     assert (tmp_path / "late.png").stat().st_size > 10_000
+
+
+def test_late_pairs_the_sticky_gas_with_the_runs_from_the_same_states():
+    # beta of seed k: 0.6 + 0.02 k (cutoff), 2/3 + 0.02 k (sticky, same states): the seeds scatter by 0.02 but the
+    # pairs differ by 0.6 - 2/3 exactly, with no scatter; unpaired, the se would be 0.02 sqrt(2)
+    groups = [("cutoff", 1e-2, [_late_runs(0.7, 0.6, range(4), offset=0.02)])]
+    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, range(4), offset=0.02)}, decades=2.0)
+    a = tables["exponents"].iloc[0]
+    assert a["beta_se"] == pytest.approx(0.02 * np.std(range(4), ddof=1) / 2, rel=1e-9)
+    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9)
+    assert a["beta_minus_sticky_se"] == pytest.approx(0.0, abs=1e-12) and a["sticky_pairs"] == 4
+    # z from the one estimator for both gases: both (t omega0)^(2/3), paired difference 0 up to the clusters' rounding
+    assert a["z_minus_sticky"] == pytest.approx(0.0, abs=0.03)
+
+
+def test_late_sticky_points_start_from_the_late_runs_states(tmp_path):
+    import granular_gas.config as gc
+    from granular_gas.workflow import run_parameters, seeds_for
+    from test_config import load
+
+    out = gc.expand({**load("quick"), "outdir": str(tmp_path / "out")})
+    ens = out["ensembles"][out["beyond"]["late"]["ensemble"]]
+    opts = late.sticky_options(out)
+    assert [(p["n"], p["alpha"]) for p in opts["points"]] == [(n, a) for n in ens["n"] for a in ens["alpha"]]
+    for p in opts["points"]:
+        assert p["seeds"] == [run_parameters(ens, p["n"], p["alpha"], s)["seed"] for s in seeds_for(ens, p["n"])]
+    assert opts["record_points"] == out["beyond"]["late"]["sticky_points"]
+
+
+def test_local_slope_follows_a_kinked_power_law_and_bands_over_seeds():
+    from granular_gas.analysis.late import band, local_slope
+
+    s = np.geomspace(1.0, 1e4, 161)  # 40 points per decade
+    y = np.where(s < 100, -0.5 * np.log(s), -0.5 * math.log(100) - 0.8 * np.log(s / 100))
+    centres = np.array([1.0, 10.0, 1000.0, 1e4])
+    b = local_slope(s, y, centres, 0.25)
+    # windows running off the record are left out; inside, the exponent of each branch
+    assert math.isnan(b[0]) and math.isnan(b[3]) and b[1] == pytest.approx(0.5, rel=1e-9) and b[2] == pytest.approx(0.8, rel=1e-9)
+    mid = local_slope(s, y, [100.0], 0.25)[0]
+    assert 0.5 < mid < 0.8
+    rows = np.array([[0.5, 0.6, np.nan], [0.7, 0.6, np.nan], [0.6, np.nan, np.nan]])
+    mean, se, count = band(rows)
+    assert mean[0] == pytest.approx(0.6) and se[0] == pytest.approx(0.1 / math.sqrt(3)) and count.tolist() == [3, 2, 0]
+    assert mean[1] == pytest.approx(0.6) and se[1] == pytest.approx(0.0) and math.isnan(mean[2])
 
 
 def test_late_flags_a_window_in_the_haff_regime():
@@ -318,6 +371,23 @@ def test_late_sticky_runs_a_small_ring():
     first = table[table["t_omega0"] == 0]
     assert (first["clusters"] == 200).all()
     assert (table.groupby("seed")["clusters"].apply(lambda c: c.is_monotonic_decreasing)).all()
+    # the sticky gas's velocity-correlation mass, from t omega0 = 1 on: about one grain at the start, growing
+    m = table[np.isfinite(table["correlation_mass"])]
+    assert m["t_omega0"].min() >= 1.0 and (m.groupby("seed")["correlation_mass"].last() > m.groupby("seed")["correlation_mass"].first()).all()
+
+
+def test_sticky_grain_velocities_are_the_clusters_in_ring_order():
+    from granular_gas.sticky import simulate_sticky
+
+    ds = simulate_sticky(n=300, length=300.0, seed=4, t_end=50.0, record_t=[10.0, 50.0], snapshot_t=[0.0, 10.0, 50.0])
+    v = ds["v_grain"].values
+    assert v.shape == (3, 300)
+    # T is the grains' mean square velocity; at t = 0 every grain is its own cluster
+    np.testing.assert_allclose(np.mean(v[1:] ** 2, axis=1), ds["T"].values, rtol=1e-12)
+    assert len(np.unique(v[0])) == 300
+    # at t = 50 the grains of a cluster share one velocity: as many runs of equal values (around the ring) as clusters
+    runs = int(np.count_nonzero(v[2] != np.roll(v[2], 1)))
+    assert runs == int(ds["clusters"].values[-1])
 
 
 def test_shape_of_a_uniform_distribution_has_no_peak_at_zero():

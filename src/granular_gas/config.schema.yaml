@@ -292,8 +292,9 @@ properties:
           decades: {type: number, exclusiveMinimum: 0, default: 2.0, description: "The fit window: the last this many decades of t before each run's end."}
           min_haff_times: {type: number, minimum: 0, default: 10.0, description: "A window starting before this many Haff times 1/(1 - alpha^2) (in t omega0) is flagged as reaching into the Haff regime."}
           gap_fraction: {type: number, exclusiveMinimum: 0, default: 0.1, description: "Cluster rule of the inelastic gas: a gap above gap_fraction * L/n separates two clusters (every grain belongs to one; mean mass = n / clusters)."}
-          profile_grains: {type: integer, minimum: 10, default: 10000, description: "Grains of the final velocity profile kept in the table (the first of the ring)."}
+          profile_grains: {type: integer, minimum: 10, default: 10000, description: "Grains of the final velocity profile kept in the table (the first of the ring; the figure says when that is a window)."}
           sticky_points: {type: integer, minimum: 10, default: 161, description: "Records of the sticky gas, log-spaced in t omega0 from 0.01 to the end."}
+          local_decades: {type: number, exclusiveMinimum: 0, maximum: 4, default: 0.5, description: "Width in decades of t of the sliding window of the local exponent beta(t) = -d ln T / d ln t."}
       shape: {type: string, description: "Ensemble of the velocity-distribution shape (records histograms)."}
 
 required: [outdir, ensembles, haff_fit, figures]

@@ -20,7 +20,8 @@ from .provenance import __version__
 from .impl import sticky as S
 
 
-def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary="periodic", x0=None, v0=None, v_max=1.0):
+def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary="periodic", x0=None, v0=None, v_max=1.0,
+                    snapshot_t=()):
     """Ballistic aggregation on a ring of length ``length``; return an ``xarray.Dataset``.
 
     Positions uniform on the ring (sorted), velocities uniform in
@@ -34,6 +35,11 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
       grains, ``sum_c m_c v_c^2 / n`` (``T = <v^2>`` as in the main engine);
     * ``clusters``: the number of clusters; ``mean_mass``: ``n / clusters``;
     * ``mass`` and ``momentum``: totals (``n`` and 0 up to round-off).
+
+    At the physical times ``snapshot_t`` (within ``[0, t_end]``), ``v_grain``
+    (dims ``snapshot_t``, ``grain``): every grain's velocity, that of its
+    cluster, in order around the ring (up to a rotation: the cluster across
+    the seam comes last), for estimators that need the grains themselves.
 
     Only ``boundary='periodic'`` is implemented.
     """
@@ -56,6 +62,9 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
     record_t = np.atleast_1d(np.asarray(record_t, dtype=float))
     if record_t.size and (np.any(np.diff(record_t) <= 0) or record_t[0] < 0 or record_t[-1] > t_end):
         raise ValueError("record_t must increase strictly within [0, t_end]")
+    snapshot_t = np.atleast_1d(np.asarray(snapshot_t, dtype=float))
+    if snapshot_t.size and (np.any(np.diff(snapshot_t) <= 0) or snapshot_t[0] < 0 or snapshot_t[-1] > t_end):
+        raise ValueError("snapshot_t must increase strictly within [0, t_end]")
     com = float(np.mean(v))
     v = v - com
 
@@ -78,9 +87,15 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
     if n > 1:
         S.schedule_all(m, v, tl, h, nxt, ver, ht, hk, hv, sf, si)
 
-    rows = []
-    for t_rec in list(record_t) + [t_end]:
-        S.advance(m, v, tl, h, nxt, prv, ver, ht, hk, hv, sf, si, t_rec)
+    rows, grains = [], []
+    # (time, 0: a record / 1: a snapshot / 2: the end), in time order (a record before a snapshot at one time)
+    stops = sorted([(float(t), 0) for t in record_t] + [(float(t), 1) for t in snapshot_t] + [(float(t_end), 2)])
+    for t_stop, kind in stops:
+        S.advance(m, v, tl, h, nxt, prv, ver, ht, hk, hv, sf, si, t_stop)
+        if kind == 1:
+            live = m > 0.0  # a cluster keeps the index of its leftmost grain: index order is ring order
+            grains.append(np.repeat(v[live], m[live].astype(np.int64)))
+            continue
         mass, mom, e, a = S.moments(m, v)
         rows.append((e / n, int(si[S.S_CLUSTERS]), mass, mom, a))
     final = rows.pop()
@@ -99,6 +114,9 @@ def simulate_sticky(n=None, length=1.0, seed=0, t_end=1.0, record_t=(), boundary
         },
         coords={"t": ("t", record_t, {"long_name": "physical time since the start", "units": "1"})},
     )
+    if snapshot_t.size:
+        ds = ds.assign_coords(snapshot_t=("snapshot_t", snapshot_t, {"long_name": "physical time of the grain snapshot", "units": "1"}))
+        ds["v_grain"] = (("snapshot_t", "grain"), np.asarray(grains), {"long_name": "velocity of each grain (its cluster's), around the ring", "units": "1"})
     ds.attrs.update({
         "title": "Ballistic aggregation (sticky gas) on a ring",
         "source": f"granular-gas {__version__}",

@@ -8,10 +8,15 @@
 # --configfile keeps only the last); there the later file wins, and after
 # quick.yaml this preset is refused (its alpha is not in quick's late scene).
 publish: false                     # the README's block comes from the default run
+ensembles:
+  late:
+    # the late regime at the published n as well (about 1,000 CPU-s more: 10 seeds
+    # per alpha at n = 10^5, and their sticky gas): rows of tables/late_exponent.csv per n
+    n: [30000, 100000]
 beyond:
   late:
     # the late-time exponent at a smaller velocity cutoff, paired by seed
-    # with the scene's runs (same seed stream): 3 runs of n = 10^5 to
+    # with the scene's runs (same seed stream): 10 runs per n to
     # t omega0 = 10^4, adding the row "cutoff 0.003" to
     # tables/late_exponent.csv (paired_diff: beta(0.003) - beta(0.01))
     variants:

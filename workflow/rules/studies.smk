@@ -128,7 +128,7 @@ rule chaos:
 
 
 rule late_sticky:
-    # an engine step: the sticky gas (ballistic aggregation) at the late scene's n, L and seed count
+    # an engine step: the sticky gas (ballistic aggregation) from the states of the late scene's runs
     input:
         warm=ancient(rules.warm_up.output.flag),
     output:
@@ -137,7 +137,7 @@ rule late_sticky:
         f"{OUT}/logs/late_sticky.log",
     params:
         step="late_sticky",
-        options=gc.late_sticky_options(config),
+        options=gs.module("late").sticky_options(config),  # from the late runs' own states (paired)
         engine=ENGINE,
         code=gs.digest("late", "compute"),
     run:
@@ -161,6 +161,7 @@ rule late:
             min_haff_times=BEYOND["late"]["min_haff_times"],
             gap_fraction=BEYOND["late"]["gap_fraction"],
             profile_grains=BEYOND["late"]["profile_grains"],
+            local_decades=BEYOND["late"]["local_decades"],
         ),
         code=gs.digest("late", "compute"),
     localrule: True

@@ -114,3 +114,35 @@ def on_grid(s, y, grid):
     m = s > 0
     out = np.interp(np.log(grid), np.log(s[m]), np.asarray(y, float)[m], left=np.nan, right=np.nan)
     return out
+
+
+def local_slope(s, y, centres, half_decades):
+    """The local exponent -d y / d ln s at each of ``centres``: the least-squares
+    slope of ``y`` against ln s over ``centre * 10^(-h) <= s <= centre * 10^h``
+    (h = ``half_decades``), negated (so that T ~ t^-beta gives beta); NaN where
+    fewer than 3 points of ``s`` lie in a window (a window is cut at the data's ends)."""
+    s = np.asarray(s, float)
+    y = np.asarray(y, float)
+    ok = (s > 0) & np.isfinite(y)
+    ls, y = np.log(s[ok]), y[ok]
+    out = np.full(len(centres), np.nan)
+    h = float(half_decades) * math.log(10.0)
+    for k, c in enumerate(np.log(np.asarray(centres, float))):
+        if c - h < ls[0] - 1e-12 or c + h > ls[-1] + 1e-12:
+            continue  # a window running off the record would be one-sided
+        m = (ls >= c - h - 1e-12) & (ls <= c + h + 1e-12)
+        if m.sum() >= 3:
+            out[k] = -float(np.polyfit(ls[m], y[m], 1)[0])
+    return out
+
+
+def band(rows):
+    """Mean, standard error over seeds and count at each point of ``rows`` (seeds x points; NaN ignored)."""
+    a = np.asarray(rows, float)
+    count = np.sum(np.isfinite(a), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.nanmean(np.where(count > 0, a, 0.0), axis=0) if a.size else np.array([])
+        sd = np.array([np.nanstd(a[:, k], ddof=1) if count[k] > 1 else np.nan for k in range(a.shape[1])])
+        se = sd / np.sqrt(np.maximum(count, 1))
+    mean = np.where(count > 0, mean, np.nan)
+    return mean, se, count
