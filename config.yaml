@@ -29,7 +29,7 @@ ensembles:
     alpha: [0.9]
     n: [1000]
     grains_per_point: 1000
-    min_seeds: 4
+    min_seeds: 8                   # as many as the regularisation study's variants: 8 pairs each
     tau_end: 2000
     regularization: tc
     # t_c in physical time (units L/n / v_max = 10 here); collisions of a grain
@@ -254,7 +254,7 @@ regularization_study:
     velocity: {kurtosis_tau: [40, 100]}
   tc: [1.0e-10, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
   cutoff: [1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
-  seeds: 3
+  seeds: 8                         # per variant, paired with the scene's own first 8 seeds
 
 error_vs_cpu:
   ensembles: {uniform: ladder, gaussian: ladder_gauss}   # 2 gamma at one alpha

@@ -647,3 +647,18 @@ def test_a_digest_follows_absolute_and_package_imports(tmp_path, monkeypatch, fo
     gs.digest.cache_clear()
     assert gs.digest("velocity", "compute") != before
     gs.digest.cache_clear()
+
+
+def test_the_default_regularisation_study_pairs_at_least_eight_seeds_per_variant():
+    # a variant is paired with its scene's runs seed by seed: the pairs are the fewer of the two seed counts
+    import granular_gas.config as gc
+    from granular_gas.workflow import seeds_for
+    from test_config import load
+
+    out = gc.expand(load())
+    study = out["regularization_study"]
+    assert study["seeds"] >= 8
+    for scene, model, value, name in gc.regularization_variants(out):
+        ens, own = out["ensembles"][name], out["ensembles"][scene]
+        n = ens["n"][0]
+        assert min(len(seeds_for(ens, n)), len(seeds_for(own, n))) >= 8, name
