@@ -92,6 +92,8 @@ def late_regime(exponents, curves, clusters, profile, outputs):
     mass.set_ylabel("cluster mass (grains)")
     mass.set_title("grains moving together (2 × the lag where the velocity\ncorrelation falls to 1/2), both gases; z: fit of mass ~ t^z", fontsize=9)
     mass.legend(**below)
+    # one n only (the smallest): the profiles of several n would not share an axis
+    profile = profile[profile["n"] == profile["n"].min()] if len(profile) else profile
     groups = list(dict.fromkeys(zip(profile["regularization"], profile["value"], profile["alpha"])))
     pc = colours(len(groups))
     shown = total = None
