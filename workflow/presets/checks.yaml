@@ -10,8 +10,8 @@
 publish: false                     # the README's block comes from the default run
 ensembles:
   late:
-    # the late regime at the published n as well (about 1,000 CPU-s more: 10 seeds
-    # per alpha at n = 10^5, and their sticky gas): rows of tables/late_exponent.csv per n
+    # the late regime at the published n as well (10 seeds per alpha at n = 10^5 and
+    # their sticky gas, the costliest part of this preset): rows of tables/late_exponent.csv per n
     n: [30000, 100000]
 beyond:
   late:

@@ -115,10 +115,10 @@ def seed_states(run, t_omega0, cut):
     a state has label, t_omega0, reached, past_stall, density (bins), kurtosis
     <c^4>/<c^2>^2, c2, c4 and tail (P(|c| > cut)); NaN where the run did not reach it.
     """
-    from .collapse import slow_onset
-    from .physics import initial_collision_frequency
+    from .collapse import initial_collision_frequency, slow_onset
 
-    w0 = initial_collision_frequency(run.attrs)
+    a = run.attrs
+    w0 = initial_collision_frequency(int(a["n"]), float(a["length"]), float(a.get("v_max", 1.0)), str(a.get("init", "uniform")))
     n = int(run.attrs["n"])
     tau_rec, t_rec = np.asarray(run["tau"].values, float), np.asarray(run["t"].values, float)
     htau = np.asarray(run["histogram_tau"].values, float)
