@@ -538,6 +538,25 @@ def test_regularisation_variants_are_paired_seed_by_seed():
     assert "Δ ln T at equal τ -0.050 ± 0.000" in text and "(3 pairs)" in text
 
 
+def test_a_variant_whose_run_collapsed_before_its_snapshot_leaves_that_seed_out():
+    from granular_gas.analysis.convergence import variant_row
+
+    tau = np.linspace(0, 10, 11)
+    n = 100
+    gaps = np.ones(n)
+    gaps[10:30] = 1e-6  # one cluster of 21 grains
+    x = np.cumsum(gaps)
+    snap = dict(x=(("snapshot_tau", "grain"), x[None, :]), v=(("snapshot_tau", "grain"), np.zeros((1, n))),
+                gap=(("snapshot_tau", "pair"), gaps[None, :-1]), snapshot_tau_coord=("snapshot_tau", [10.0]))
+    ok = run(0, n=n, tau=tau, ln_T=-tau / 10, t=np.maximum(tau, 1e-300), **snap)
+    # stopped by a collapse at tau = 5: no snapshot, no cluster observables
+    stopped = run(1, n=n, tau=tau[:6], ln_T=-tau[:6] / 10, t=np.maximum(tau[:6], 1e-300), collapse_tau=5.0, collapse_t=5.0)
+    row, sizes = variant_row("cutoff", 1e-8, [stopped, ok])
+    assert row["seeds"] == 2 and row["collapsed"] == 1 and row["reached_tau_end"] == 1
+    assert row["clusters"] == 1.0 and math.isnan(row["clusters_se"]) and row["cluster_fraction"] == pytest.approx(0.21)
+    assert sizes == [21]
+
+
 def test_one_seed_reports_no_error_bar():
     from granular_gas.analysis.convergence import mean_se
 

@@ -71,9 +71,10 @@ def variant_row(model, value, runs, gap_fraction=0.1, min_grains=10, kurtosis_ta
     obs = [seed_observables(r, gap_fraction, min_grains, kurtosis_tau) for r in runs]
     row = {"model": model, "parameter": float(value), "seeds": len(runs), "reached_tau_end": int(sum(o["reached"] for o in obs)),
            "collapsed": int(sum(o["collapsed"] for o in obs))}
-    keys = [k for k in obs[0] if k in OBSERVABLES or k.startswith("kurtosis_tau")] + ["regularized_fraction"]
+    # a run stopped by a collapse before its snapshot has no cluster observables: NaN, left out of the mean
+    keys = list(dict.fromkeys(k for o in obs for k in o if k in OBSERVABLES or k.startswith("kurtosis_tau"))) + ["regularized_fraction"]
     for key in keys:
-        row[key], row[f"{key}_se"] = mean_se([o[key] for o in obs])
+        row[key], row[f"{key}_se"] = mean_se([o.get(key, math.nan) for o in obs])
     return row, [g for o in obs for g in o["sizes"]]
 
 
@@ -99,7 +100,7 @@ def paired_rows(reference, variants, gap_fraction=0.1, min_grains=10, kurtosis_t
                 continue
             pairs += 1
             for key in [k for k in o if k in OBSERVABLES or k.startswith("kurtosis_tau")]:
-                diffs.setdefault(key, []).append(o[key] - o0[key])
+                diffs.setdefault(key, []).append(o[key] - o0.get(key, math.nan))
             t_common = min(o["final_ln_t"], o0["final_ln_t"])
             diffs.setdefault("ln_T_rel_equal_t", []).append(ln_T_at_time(r, t_common) - ln_T_at_time(r0, t_common))
         row = {"model": model, "parameter": float(value), "pairs": pairs, "pairs_left_out": skipped}
