@@ -29,7 +29,7 @@ ensembles:
     alpha: [0.9]
     n: [1000]
     grains_per_point: 1000
-    min_seeds: 4
+    min_seeds: 8                   # as many as the regularisation study's variants: 8 pairs each
     tau_end: 2000
     regularization: tc
     # t_c in physical time (units L/n / v_max = 10 here); collisions of a grain
@@ -121,9 +121,12 @@ ensembles:
     init: uniform
     length_per_grain: 1.0
     alpha: [0.5, 0.7, 0.9]
-    n: [100000]
+    # 10 seeds per alpha at n = 3*10^4 cost about what 3 at 10^5 did; about 100 clusters
+    # remain at t_end (the local exponent shows where that matters); n = 10^5 is in
+    # workflow/presets/checks.yaml
+    n: [30000]
     grains_per_point: 1
-    min_seeds: 3
+    min_seeds: 10
     collision_times: 10000         # t_end = 10^4 / omega0: two decades past 10 Haff times at alpha = 0.9
     tau_end: 100000                # a safety cap only, far above the tau the runs reach by t_end
     # Ben-Naim et al.'s own regularisation and the cheapest here: collisions
@@ -160,15 +163,16 @@ ensembles:
     length_per_grain: 1.0
     alpha: [0.95]
     n: [30000]
-    grains_per_point: 240000
+    grains_per_point: 960000       # 32 seeds: the tail fraction P(|c| > 3) varies several-fold between seeds
     min_seeds: 4
     tau_end: 100
     regularization: tc
     t_c: 1.0e-8                    # as for figure 6: inside the plateau of the regularisation study
     record:
       temperature: {points: 201}
-      histogram: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]
-      moments: [0, 2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100]   # kurtosis from the grains
+      # every tau: figure 7 reads each seed at equal physical time, between two records
+      histogram: {points: 101}
+      moments: {points: 101}       # kurtosis from the grains
       histogram_bins: 80
       histogram_range: 4.0
 
@@ -180,7 +184,9 @@ haff_fit:
 figures:
   temperature: {ensemble: haff, n: 10000}     # figures 2 and 3
   clusters: {ensemble: cluster, seed: 0, gap_fraction: 0.1, min_grains: 10}
-  velocity: {ensemble: velocity}
+  # figure 7 at these physical times t omega0 (initial collision times; the
+  # clock stalls at about 390-420 in this case), and at each seed's stall
+  velocity: {ensemble: velocity, t_omega0: [0, 5, 10, 20, 40, 70, 100, 150, 200, 250, 300], tail_cut: 3.0}
   style: {cmap: viridis}
 
 # -- how far to trust each number, and what it costs ---------------------------
@@ -251,7 +257,7 @@ regularization_study:
     velocity: {kurtosis_tau: [40, 100]}
   tc: [1.0e-10, 1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
   cutoff: [1.0e-8, 1.0e-6, 1.0e-4, 1.0e-2]
-  seeds: 3
+  seeds: 8                         # per variant, paired with the scene's own first 8 seeds
 
 error_vs_cpu:
   ensembles: {uniform: ladder, gaussian: ladder_gauss}   # 2 gamma at one alpha
@@ -277,4 +283,5 @@ beyond:
     gap_fraction: 0.1              # clusters: separated by gaps > 0.1 L/n
     profile_grains: 10000
     sticky_points: 161
+    local_decades: 0.5             # the local exponent beta(t): slope over a sliding half-decade of t
   shape: shape

@@ -87,25 +87,94 @@ def test_clusters_finds_the_planted_clusters_and_the_time_past_collapse():
     assert "2.0 clusters per run holding 7%" in clusters.render(s)
 
 
-def test_velocity_pools_densities_that_integrate_to_one_and_reads_a_uniform_kurtosis():
-    edges = np.linspace(-2, 2, 41)
+def _velocity_run(seed, speed, stall_tau=None, n=1000):
+    """A figure-7 run whose t omega0 = speed * tau and whose state at t omega0 = s has
+    s grains per thousand beyond |c| = 3 and a kurtosis 1.8 + 0.01 s (records at tau = 0 ... 10)."""
+    edges = np.linspace(-4, 4, 81)
     c = 0.5 * (edges[1:] + edges[:-1])
-    uniform = np.where(np.abs(c) < math.sqrt(3), 25, 0)  # uniform on [-sqrt 3, sqrt 3]: unit variance
-    runs = [run(s, n=int(uniform.sum()), histogram=(("histogram_tau", "c"), np.stack([uniform, uniform])),
-                histogram_tau_coord=("histogram_tau", [0.0, 5.0]), c_coord=("c", c), c_edge_coord=("c_edge", edges),
-                tau=[0.0, 5.0], ln_T=[0.0, -1.0], t=[1e-300, 1.0],
-                c2=("moments_tau", [1.0, 1.0]), c4=("moments_tau", [1.8, 2.0 + 0.1 * s]), moments_tau_coord=("moments_tau", [0.0, 5.0]))
-            for s in range(3)]
-    tables = velocity.compute({"runs": runs})
+    tau = np.arange(11.0)
+    s = speed * tau
+    counts = np.zeros((tau.size, c.size), int)
+    counts[:, 75] = s.astype(int)           # the bin [3.5, 3.6]: beyond the cut
+    counts[:, 40] = n - s.astype(int)       # the rest at c = 0.05
+    attrs = {"slow_collapse_detected": int(stall_tau is not None)}
+    if stall_tau is not None:
+        attrs.update(slow_collapse_tau=float(stall_tau), slow_collapse_t=float(speed * stall_tau * 1.5))
+    r = run(seed, n=n, tau=tau, ln_T=-0.1 * tau, t=1.5 * s,  # omega0 = 2/3 for L = n, uniform start
+            histogram=(("histogram_tau", "c"), counts), histogram_below=("histogram_tau", np.zeros(tau.size, int)),
+            histogram_above=("histogram_tau", np.zeros(tau.size, int)), histogram_tau_coord=("histogram_tau", tau),
+            c_coord=("c", c), c_edge_coord=("c_edge", edges),
+            c2=("moments_tau", np.ones(tau.size)), c4=("moments_tau", 1.8 + 0.01 * s), moments_tau_coord=("moments_tau", tau))
+    r.attrs.update(attrs)
+    return r
+
+
+def test_velocity_reads_every_seed_at_equal_physical_time_up_to_its_stall(tmp_path):
+    # seed 0: t omega0 = tau (no stall); seed 1: t omega0 = 2 tau, its clock stalls at tau = 8 (t omega0 = 16)
+    runs = [_velocity_run(0, 1.0), _velocity_run(1, 2.0, stall_tau=8.0)]
+    tables = velocity.compute({"runs": runs}, t_omega0=[5.0, 15.0, 18.0], tail_cut=3.0)
+    m = tables["moments"].set_index(["state", "t_omega0"])
+    # t omega0 = 5 is a record of seed 0 and lies between two records of seed 1: both read 5 per thousand
+    assert m.loc[("t", 5.0), "seeds"] == 2
+    assert m.loc[("t", 5.0), "tail"] == pytest.approx(0.005) and m.loc[("t", 5.0), "tail_se"] == pytest.approx(0.0, abs=1e-15)
+    assert m.loc[("t", 5.0), "kurtosis"] == pytest.approx(1.85)
+    # seed 0 ends at t omega0 = 10: later times have seed 1 only, past its stall at 18
+    assert m.loc[("t", 15.0), "seeds"] == 1 and m.loc[("t", 15.0), "seeds_past_stall"] == 0
+    assert m.loc[("t", 15.0), "tail"] == pytest.approx(0.015)
+    assert m.loc[("t", 18.0), "seeds_past_stall"] == 1
+    stall = tables["moments"][tables["moments"]["state"] == "stall"].iloc[0]
+    assert stall["seeds"] == 1 and stall["t_omega0"] == pytest.approx(16.0) and stall["tail"] == pytest.approx(0.016)
+    runs_table = tables["runs"].set_index("seed")
+    assert runs_table.loc[1, "t_advance_after_stall"] == pytest.approx(20.0 / 16.0 - 1)
+    assert not np.isfinite(runs_table.loc[0, "stall_t_omega0"])
     d = tables["distributions"]
-    for _, g in d.groupby("tau"):
+    for _, g in d.groupby(["state", "t_omega0"]):
         assert float(np.sum(g["density"] * (g["c_hi"] - g["c_lo"]))) == pytest.approx(1.0)
-        assert (g["seeds"] == 3).all()
     s = velocity.summarise(tables)
-    # the kurtosis is that of the grains' own moments, mean over seeds with its se
-    assert s["tau"] == [0.0, 5.0]
-    assert s["kurtosis"] == pytest.approx([KURTOSIS_UNIFORM, 2.1]) and s["kurtosis_se"][1] == pytest.approx(0.1 / math.sqrt(3))
-    assert "2.100 ± 0.058 (τ = 5)" in velocity.render(s)
+    text = velocity.render(s)
+    assert "| at equal t | 5 | 2 (0) | 1.850 ± 0.000 | 0.500 ± 0.000 |" in text
+    assert "in 1 of 2 seeds, at t ω0 = 16 … 16" in text and "advances by only 25 … 25%" in text
+    velocity.plot(tables, {"fig7": [tmp_path / "fig7.png"]}, {})
+    assert (tmp_path / "fig7.png").stat().st_size > 10_000
+
+
+def test_tail_fraction_counts_the_grains_beyond_the_cut_and_outside_the_histogram():
+    from granular_gas.analysis.distributions import tail_fraction
+
+    rng = np.random.default_rng(3)
+    c = 1.3 * rng.standard_normal(20000)  # wide: some grains beyond the histogram's range 4
+    edges = np.linspace(-4, 4, 81)
+    counts, _ = np.histogram(c, edges)
+    below, above = int(np.sum(c < -4)), int(np.sum(c > 4))
+    assert below > 0 and above > 0
+    for cut in (1.0, 3.0, 3.5):
+        assert tail_fraction(counts, below, above, edges, c.size, cut) == pytest.approx(np.mean(np.abs(c) > cut), abs=1e-12)
+    with pytest.raises(ValueError, match="tail_cut must be a positive bin edge"):
+        tail_fraction(counts, below, above, edges, c.size, 3.05)
+
+
+def test_tail_excess_against_a_gaussian_with_its_error_over_seeds():
+    from granular_gas.analysis.distributions import gaussian_tail, tail_excess
+
+    g = math.erfc(3 / math.sqrt(2))
+    assert gaussian_tail(3.0) == pytest.approx(0.0026998, rel=1e-4)
+    # 32 seeds at g + d +- e: mean g + d, se = e sqrt(32/31) / sqrt(32) = e / sqrt(31)
+    e, d = 0.001, 0.0006
+    r = tail_excess([g + d + e * (-1) ** k for k in range(32)], 3.0)
+    assert r["tail"] == pytest.approx(g + d) and r["tail_se"] == pytest.approx(e / math.sqrt(31)) and r["seeds"] == 32
+    assert r["tail_z"] == pytest.approx(d / (e / math.sqrt(31))) and r["wings"] == "wider"
+    assert tail_excess([g - d + e * (-1) ** k for k in range(32)], 3.0)["wings"] == "narrower"
+    assert tail_excess([g + 0.1 * d + e * (-1) ** k for k in range(32)], 3.0)["wings"] == "Gaussian-like"
+    # Gaussian grains: P(|c| > 3) per seed from 32 seeds of 30,000 grains agrees with erfc(3/sqrt 2)
+    rng = np.random.default_rng(7)
+    fractions = []
+    for _ in range(32):
+        v = rng.standard_normal(30000)
+        fractions.append(float(np.mean(np.abs(v / np.sqrt(np.mean(v * v))) > 3)))
+    r = tail_excess(fractions, 3.0)
+    assert abs(r["tail_z"]) < 3 and r["tail_se"] == pytest.approx(math.sqrt(g * (1 - g) / 30000 / 32), rel=0.3)
+    # uniform grains have no tail at all: every seed 0, narrower than a Gaussian's
+    assert tail_excess([0.0] * 8, 3.0)["wings"] == "narrower"
 
 
 def test_k_windows_gives_the_exact_k_in_every_window():
@@ -129,15 +198,14 @@ def test_chaos_rate_equals_the_prediction_when_both_are_exact():
     assert math.isnan(s["alphas"][0]["tau_parted"]) and s["alphas"][0]["initial_rate"] == pytest.approx(rate)
 
 
-def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent=BETA_STICKY):
-    """Ring runs with T/T0 = (t omega0)^(-beta) for t omega0 > 1, and snapshots and
+def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent=BETA_STICKY, offset=0.0):
+    """Ring runs with T/T0 = (t omega0)^(-beta - offset * seed) for t omega0 > 1, and snapshots and
     a final state of clusters of mass (t omega0)^mass_exponent: gaps of 1e-6
     inside, velocities constant per cluster in the pattern +1 +1 -1 -1 (no
     correlation between neighbouring clusters)."""
     omega0 = 2.0 / 3.0  # uniform start, L = n
     s = np.concatenate([[0.0], np.geomspace(1e-2, s_end / 2, 120)])
     tau = s.copy()  # tau = t omega0 here
-    ln_T = math.log(1 / 3) - beta * np.log(np.maximum(s, 1.0))
     snap_tau = np.array([10.0, 100.0, 1000.0])
 
     def state(sv):
@@ -150,6 +218,8 @@ def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent
 
     out = []
     for k in seeds:
+        b = beta + offset * k
+        ln_T = math.log(1 / 3) - b * np.log(np.maximum(s, 1.0))
         g_final, v_final = state(s_end)
         x_final = np.concatenate([[0.0], np.cumsum(g_final[:-1])])
         snaps = [state(v) for v in snap_tau]
@@ -157,27 +227,29 @@ def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent
                 gap=(("snapshot_tau", "pair"), np.stack([g for g, _ in snaps])), v=(("snapshot_tau", "grain"), np.stack([v for _, v in snaps])),
                 snapshot_tau_coord=("snapshot_tau", snap_tau), x_final=("grain", x_final), v_final=("grain", v_final),
                 zero_time_collisions=("tau", np.zeros(s.size, int)))
-        r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - beta * math.log(s_end),
+        r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - b * math.log(s_end),
                         "final_tau": s_end, "delta": delta})
         out.append(r)
     return out
 
 
-def _sticky_table(beta, seeds, n=20000, s_end=1e4):
+def _sticky_table(beta, seeds, n=20000, s_end=1e4, offset=0.0):
+    """The sticky gas with T/T0 = (t omega0)^(-beta - offset * seed) and cluster masses (t omega0)^(2/3)."""
     s = np.concatenate([[0.0], np.geomspace(1e-2, s_end, 61)])
     rows = []
     for k in seeds:
         mass = np.maximum(s, 1.0) ** BETA_STICKY
-        rows.append(pd.DataFrame({"n": n, "length": float(n), "seed": 100 + k, "omega0": 2 / 3, "t_omega0": s,
-                                  "T": (1 / 3) * np.maximum(s, 1.0) ** -beta, "clusters": np.round(n / mass).astype(int),
-                                  "mean_mass": mass, "cpu_seconds": 0.1}))
+        rows.append(pd.DataFrame({"n": n, "alpha": 0.7, "length": float(n), "seed": k, "omega0": 2 / 3, "t_omega0": s,
+                                  "T": (1 / 3) * np.maximum(s, 1.0) ** -(beta + offset * k), "clusters": np.round(n / mass).astype(int),
+                                  "mean_mass": mass, "correlation_mass": np.where(s >= 1, mass, np.nan), "cpu_seconds": 0.1}))
     return pd.concat(rows, ignore_index=True)
 
 
 def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     groups = [("cutoff", 1e-2, [_late_runs(0.7, 0.6, range(3)), _late_runs(0.9, BETA_STICKY, range(3))]),
               ("cutoff", 3e-3, [_late_runs(0.9, BETA_STICKY, range(3), delta=3e-3)])]
-    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, range(3))}, decades=2.0, min_haff_times=10.0)
+    # the sticky gas from the same states (seeds 0-2) and one of its own (seed 7: no partner)
+    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, [0, 1, 2, 7])}, decades=2.0, min_haff_times=10.0)
     e = tables["exponents"].set_index(["gas", "value", "alpha"], drop=False)
     assert len(e) == 4
     a = e.loc[("inelastic", 1e-2, 0.7)]
@@ -186,7 +258,13 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     assert a["start_haff_times"] == pytest.approx(100 * 0.51) and a["in_late_regime"]
     sticky = tables["exponents"][tables["exponents"]["gas"] == "sticky"].iloc[0]
     assert sticky["beta"] == pytest.approx(BETA_STICKY, rel=1e-9) and sticky["mass_exponent"] == pytest.approx(BETA_STICKY, rel=1e-9)
-    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9)
+    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9) and a["sticky_pairs"] == 3
+    assert sticky["seeds"] == 4
+    # beta over each decade of the window, and the local exponent: 0.6 wherever its window lies in t omega0 > 1
+    assert a["beta_decade0"] == pytest.approx(0.6, rel=1e-9) and a["beta_decade1"] == pytest.approx(0.6, rel=1e-9)
+    c07 = tables["curves"][(tables["curves"]["gas"] == "inelastic") & (tables["curves"]["alpha"] == 0.7)]
+    inside = c07[(c07["t_omega0"] > 10) & np.isfinite(c07["beta_local"])]
+    assert len(inside) > 20 and np.allclose(inside["beta_local"], 0.6, rtol=1e-9) and (inside["beta_local_seeds"] == 3).all()
     b = e.loc[("inelastic", 1e-2, 0.9)]
     # T t^(2/3) is flat at 1 for beta = 2/3: equal amplitudes
     assert b["amplitude"] == pytest.approx(1.0, rel=1e-6) and b["amplitude_over_sticky"] == pytest.approx(1.0, rel=1e-6)
@@ -203,7 +281,7 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     np.testing.assert_allclose(flat["compensated"], 1.0, rtol=1e-9)
     assert set(tables["profile"]["alpha"]) == {0.7, 0.9} and tables["profile"]["grain"].max() == 9999
     text = late.render(late.summarise(tables))
-    assert "0.600 ± 0.000" in text and "sticky gas" in text and "paired" in text
+    assert "0.600 ± 0.000" in text and "sticky gas" in text and "paired" in text and "-0.0667 ± 0.0000 (3)" in text
     # the figure, from the tables as the workflow stores them
     from granular_gas.studies.tables import read_csv, write_csv
 
@@ -213,6 +291,50 @@ def test_late_recovers_exponents_against_the_sticky_gas(tmp_path):
     assert late.render(late.summarise(stored)) == text
     late.plot(stored, {"late_regime": [tmp_path / "late.png"]}, {})
     assert (tmp_path / "late.png").stat().st_size > 10_000
+
+
+def test_late_pairs_the_sticky_gas_with_the_runs_from_the_same_states():
+    # beta of seed k: 0.6 + 0.02 k (cutoff), 2/3 + 0.02 k (sticky, same states): the seeds scatter by 0.02 but the
+    # pairs differ by 0.6 - 2/3 exactly, with no scatter; unpaired, the se would be 0.02 sqrt(2)
+    groups = [("cutoff", 1e-2, [_late_runs(0.7, 0.6, range(4), offset=0.02)])]
+    tables = late.compute({"groups": groups, "sticky": _sticky_table(BETA_STICKY, range(4), offset=0.02)}, decades=2.0)
+    a = tables["exponents"].iloc[0]
+    assert a["beta_se"] == pytest.approx(0.02 * np.std(range(4), ddof=1) / 2, rel=1e-9)
+    assert a["beta_minus_sticky"] == pytest.approx(0.6 - BETA_STICKY, rel=1e-9)
+    assert a["beta_minus_sticky_se"] == pytest.approx(0.0, abs=1e-12) and a["sticky_pairs"] == 4
+    # z from the one estimator for both gases: both (t omega0)^(2/3), paired difference 0 up to the clusters' rounding
+    assert a["z_minus_sticky"] == pytest.approx(0.0, abs=0.03)
+
+
+def test_late_sticky_points_start_from_the_late_runs_states(tmp_path):
+    import granular_gas.config as gc
+    from granular_gas.workflow import run_parameters, seeds_for
+    from test_config import load
+
+    out = gc.expand({**load("quick"), "outdir": str(tmp_path / "out")})
+    ens = out["ensembles"][out["beyond"]["late"]["ensemble"]]
+    opts = late.sticky_options(out)
+    assert [(p["n"], p["alpha"]) for p in opts["points"]] == [(n, a) for n in ens["n"] for a in ens["alpha"]]
+    for p in opts["points"]:
+        assert p["seeds"] == [run_parameters(ens, p["n"], p["alpha"], s)["seed"] for s in seeds_for(ens, p["n"])]
+    assert opts["record_points"] == out["beyond"]["late"]["sticky_points"]
+
+
+def test_local_slope_follows_a_kinked_power_law_and_bands_over_seeds():
+    from granular_gas.analysis.late import band, local_slope
+
+    s = np.geomspace(1.0, 1e4, 161)  # 40 points per decade
+    y = np.where(s < 100, -0.5 * np.log(s), -0.5 * math.log(100) - 0.8 * np.log(s / 100))
+    centres = np.array([1.0, 10.0, 1000.0, 1e4])
+    b = local_slope(s, y, centres, 0.25)
+    # windows running off the record are left out; inside, the exponent of each branch
+    assert math.isnan(b[0]) and math.isnan(b[3]) and b[1] == pytest.approx(0.5, rel=1e-9) and b[2] == pytest.approx(0.8, rel=1e-9)
+    mid = local_slope(s, y, [100.0], 0.25)[0]
+    assert 0.5 < mid < 0.8
+    rows = np.array([[0.5, 0.6, np.nan], [0.7, 0.6, np.nan], [0.6, np.nan, np.nan]])
+    mean, se, count = band(rows)
+    assert mean[0] == pytest.approx(0.6) and se[0] == pytest.approx(0.1 / math.sqrt(3)) and count.tolist() == [3, 2, 0]
+    assert mean[1] == pytest.approx(0.6) and se[1] == pytest.approx(0.0) and math.isnan(mean[2])
 
 
 def test_late_flags_a_window_in_the_haff_regime():
@@ -249,6 +371,23 @@ def test_late_sticky_runs_a_small_ring():
     first = table[table["t_omega0"] == 0]
     assert (first["clusters"] == 200).all()
     assert (table.groupby("seed")["clusters"].apply(lambda c: c.is_monotonic_decreasing)).all()
+    # the sticky gas's velocity-correlation mass, from t omega0 = 1 on: about one grain at the start, growing
+    m = table[np.isfinite(table["correlation_mass"])]
+    assert m["t_omega0"].min() >= 1.0 and (m.groupby("seed")["correlation_mass"].last() > m.groupby("seed")["correlation_mass"].first()).all()
+
+
+def test_sticky_grain_velocities_are_the_clusters_in_ring_order():
+    from granular_gas.sticky import simulate_sticky
+
+    ds = simulate_sticky(n=300, length=300.0, seed=4, t_end=50.0, record_t=[10.0, 50.0], snapshot_t=[0.0, 10.0, 50.0])
+    v = ds["v_grain"].values
+    assert v.shape == (3, 300)
+    # T is the grains' mean square velocity; at t = 0 every grain is its own cluster
+    np.testing.assert_allclose(np.mean(v[1:] ** 2, axis=1), ds["T"].values, rtol=1e-12)
+    assert len(np.unique(v[0])) == 300
+    # at t = 50 the grains of a cluster share one velocity: as many runs of equal values (around the ring) as clusters
+    runs = int(np.count_nonzero(v[2] != np.roll(v[2], 1)))
+    assert runs == int(ds["clusters"].values[-1])
 
 
 def test_shape_of_a_uniform_distribution_has_no_peak_at_zero():
@@ -397,6 +536,25 @@ def test_regularisation_variants_are_paired_seed_by_seed():
     assert c.loc[1e-6, "final_ln_T_rel_se"] == pytest.approx(0.3 / math.sqrt(3))
     text = regularization.render(regularization.summarise(tables))
     assert "Δ ln T at equal τ -0.050 ± 0.000" in text and "(3 pairs)" in text
+
+
+def test_a_variant_whose_run_collapsed_before_its_snapshot_leaves_that_seed_out():
+    from granular_gas.analysis.convergence import variant_row
+
+    tau = np.linspace(0, 10, 11)
+    n = 100
+    gaps = np.ones(n)
+    gaps[10:30] = 1e-6  # one cluster of 21 grains
+    x = np.cumsum(gaps)
+    snap = dict(x=(("snapshot_tau", "grain"), x[None, :]), v=(("snapshot_tau", "grain"), np.zeros((1, n))),
+                gap=(("snapshot_tau", "pair"), gaps[None, :-1]), snapshot_tau_coord=("snapshot_tau", [10.0]))
+    ok = run(0, n=n, tau=tau, ln_T=-tau / 10, t=np.maximum(tau, 1e-300), **snap)
+    # stopped by a collapse at tau = 5: no snapshot, no cluster observables
+    stopped = run(1, n=n, tau=tau[:6], ln_T=-tau[:6] / 10, t=np.maximum(tau[:6], 1e-300), collapse_tau=5.0, collapse_t=5.0)
+    row, sizes = variant_row("cutoff", 1e-8, [stopped, ok])
+    assert row["seeds"] == 2 and row["collapsed"] == 1 and row["reached_tau_end"] == 1
+    assert row["clusters"] == 1.0 and math.isnan(row["clusters_se"]) and row["cluster_fraction"] == pytest.approx(0.21)
+    assert sizes == [21]
 
 
 def test_one_seed_reports_no_error_bar():
@@ -565,3 +723,18 @@ def test_a_digest_follows_absolute_and_package_imports(tmp_path, monkeypatch, fo
     gs.digest.cache_clear()
     assert gs.digest("velocity", "compute") != before
     gs.digest.cache_clear()
+
+
+def test_the_default_regularisation_study_pairs_at_least_eight_seeds_per_variant():
+    # a variant is paired with its scene's runs seed by seed: the pairs are the fewer of the two seed counts
+    import granular_gas.config as gc
+    from granular_gas.workflow import seeds_for
+    from test_config import load
+
+    out = gc.expand(load())
+    study = out["regularization_study"]
+    assert study["seeds"] >= 8
+    for scene, model, value, name in gc.regularization_variants(out):
+        ens, own = out["ensembles"][name], out["ensembles"][scene]
+        n = ens["n"][0]
+        assert min(len(seeds_for(ens, n)), len(seeds_for(own, n))) >= 8, name

@@ -139,9 +139,16 @@ properties:
         type: object
         additionalProperties: false
         required: [ensemble]
-        description: Figure 7 (velocity distributions over tau, pooled over seeds).
+        description: Figure 7 (velocity distributions at equal physical time, pooled over seeds).
         properties:
           ensemble: {type: string}
+          t_omega0:
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 0}
+            default: [0, 10, 30, 100, 300]
+            description: "The physical times of the distributions, in initial collision times t omega0 (increasing); each seed's state at its clock stall is added."
+          tail_cut: {type: number, exclusiveMinimum: 0, default: 3.0, description: "The tail fraction is P(|c| > tail_cut), c = v/sqrt(T); a bin edge of the ensemble's histograms."}
       style:
         type: object
         description: Look of the figures only (changing it reruns no simulation).
@@ -287,8 +294,9 @@ properties:
           decades: {type: number, exclusiveMinimum: 0, default: 2.0, description: "The fit window: the last this many decades of t before each run's end."}
           min_haff_times: {type: number, minimum: 0, default: 10.0, description: "A window starting before this many Haff times 1/(1 - alpha^2) (in t omega0) is flagged as reaching into the Haff regime."}
           gap_fraction: {type: number, exclusiveMinimum: 0, default: 0.1, description: "Cluster rule of the inelastic gas: a gap above gap_fraction * L/n separates two clusters (every grain belongs to one; mean mass = n / clusters)."}
-          profile_grains: {type: integer, minimum: 10, default: 10000, description: "Grains of the final velocity profile kept in the table (the first of the ring)."}
+          profile_grains: {type: integer, minimum: 10, default: 10000, description: "Grains of the final velocity profile kept in the table (the first of the ring; the figure says when that is a window)."}
           sticky_points: {type: integer, minimum: 10, default: 161, description: "Records of the sticky gas, log-spaced in t omega0 from 0.01 to the end."}
+          local_decades: {type: number, exclusiveMinimum: 0, maximum: 4, default: 0.5, description: "Width in decades of t of the sliding window of the local exponent beta(t) = -d ln T / d ln t."}
       shape: {type: string, description: "Ensemble of the velocity-distribution shape (records histograms)."}
 
 required: [outdir, ensembles, haff_fit, figures]

@@ -14,10 +14,15 @@ calibration:
   # calibration reruns as a whole (and the haff study with it)
   points: [[1000, 0.6], [1000, 0.9], [1000, 0.98], [3000, 0.8], [10000, 0.6], [10000, 0.9], [10000, 0.98], [100000, 0.6], [100000, 0.9],
            [100000, 0.98], [1000000, 0.6]]
+ensembles:
+  late:
+    # the late regime at the published n as well (10 seeds per alpha at n = 10^5 and
+    # their sticky gas, the costliest part of this preset): rows of tables/late_exponent.csv per n
+    n: [30000, 100000]
 beyond:
   late:
     # the late-time exponent at a smaller velocity cutoff, paired by seed
-    # with the scene's runs (same seed stream): 3 runs of n = 10^5 to
+    # with the scene's runs (same seed stream): 10 runs per n to
     # t omega0 = 10^4, adding the row "cutoff 0.003" to
     # tables/late_exponent.csv (paired_diff: beta(0.003) - beta(0.01))
     variants:

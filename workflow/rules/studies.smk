@@ -29,7 +29,7 @@ for _study in ACTIVE:
 
 
 rule late_sticky:
-    # an engine step: the sticky gas (ballistic aggregation) at the late scene's n, L and seed count
+    # an engine step: the sticky gas (ballistic aggregation) from the late scene's own states (paired)
     input:
         warm=ancient(rules.warm_up.output.flag),
     output:
@@ -38,7 +38,7 @@ rule late_sticky:
         f"{OUT}/logs/late_sticky.log",
     params:
         step="late_sticky",
-        options=gc.late_sticky_options(CFG),
+        options=gs.module("late").sticky_options(CFG),
         engine=ENGINE,
         code=gs.digest("late", "compute"),
     run:
