@@ -164,11 +164,14 @@ def test_what_the_rules_pass_on(quick, tmp_path):
     c = out["figures"]["clusters"]
     ens = out["ensembles"][c["ensemble"]]
     assert gp.figure_seed(out) in {gw.run_parameters(ens, ens["n"][0], ens["alpha"][0], s)["seed"] for s in gw.seeds_for(ens, ens["n"][0])}
-    # the sticky gas: one point per n of the late ensemble, as many seeds, its own stream
+    # the sticky gas: one point per (n, alpha) of the late ensemble, from the same seeds as its runs (paired)
+    from granular_gas.studies import late as late_study
+
     late = out["ensembles"][out["beyond"]["late"]["ensemble"]]
-    sticky = gc.late_sticky_options(out)
-    assert [p["n"] for p in sticky["points"]] == late["n"]
-    assert all(len(p["seeds"]) == len(gw.seeds_for(late, p["n"])) for p in sticky["points"])
+    sticky = late_study.sticky_options(out)
+    assert [(p["n"], p["alpha"]) for p in sticky["points"]] == [(n, a) for n in late["n"] for a in late["alpha"]]
+    assert all(p["seeds"] == [gw.run_parameters(late, p["n"], p["alpha"], s)["seed"] for s in gw.seeds_for(late, p["n"])]
+               for p in sticky["points"])
     assert sticky["record_points"] == out["beyond"]["late"]["sticky_points"]  # the schema's default unless set
     # each scene's own regularisation is the paired comparison's reference
     for scene, (model, value) in gp.regularization_references(out).items():

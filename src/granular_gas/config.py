@@ -314,18 +314,6 @@ def expand(config):
 
 
 # -- what the rules pass on, from the expanded config -------------------------------
-def late_sticky_options(config):
-    """The sticky gas at the late ensemble's n, L, seed count and end time (its own seed stream)."""
-    spec = config["beyond"]["late"]
-    ens = config["ensembles"][spec["ensemble"]]
-    points = []
-    for n in ens["n"]:
-        seeds = [gw.stream_seed(f"{ens['seed_stream']}-sticky", n, 0.0, s) for s in gw.seeds_for(ens, n)]
-        points.append(dict(n=int(n), length=float(ens["length_per_grain"]) * n, seeds=seeds, omega0=gw.omega0(ens, n),
-                           collision_times=float(ens["collision_times"])))
-    return dict(points=points, record_points=int(spec["sticky_points"]))
-
-
 def deleted_runs(config):
     """Run files built before (their job's log is there) but missing now.
 
