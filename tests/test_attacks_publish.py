@@ -37,6 +37,7 @@ def test_a_failed_publish_leaves_the_gallery_and_readme_as_they_were(project):
     for png in gallery:
         (project / "out" / "figures" / png.name).write_bytes(b"new " + png.read_bytes())
     (project / "out" / "readme_block.md").write_text("<!-- results:begin -->\nnew numbers\n<!-- results:end -->\n")
+    (project / "out" / "results.md").write_text("# Results\n\nnew numbers\n")
     readme = project / "README.md"
     readme.write_text(readme.read_text().replace("<!-- results:end -->", "x"))  # the splice must fail
     git(project, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "a README without its end marker")
@@ -54,13 +55,15 @@ def test_a_publish_writes_the_gallery_and_only_a_flag_under_the_outdir(project):
     for png in gallery:
         (project / "out" / "figures" / png.name).write_bytes(b"new " + png.read_bytes())
     (project / "out" / "readme_block.md").write_text("<!-- results:begin -->\nnew numbers\n<!-- results:end -->\n")
+    (project / "out" / "results.md").write_text("# Results\n\nnew numbers\n")
     snakemake(project, "--config", "publish=True", "--allowed-rules", "publish", "--", "out/published.flag")
     changed = git(project, "status", "--porcelain", "--untracked-files=all", "--", "docs", "README.md").splitlines()
     names = {line.split()[-1] for line in changed}
     assert "README.md" in names and len(names) > 10  # the README and the quick preset's figures
-    assert names <= {"README.md"} | {f"docs/figures/{p.name}" for p in gallery}
-    assert all(line.startswith(" M") for line in changed)  # modified, none deleted or added
+    assert names <= {"README.md", "docs/results.md"} | {f"docs/figures/{p.name}" for p in gallery}
+    assert all(line.startswith((" M", "??")) for line in changed)  # modified or the new results page, none deleted
     assert "new numbers" in (project / "README.md").read_text()
+    assert (project / "docs" / "results.md").read_text() == "# Results\n\nnew numbers\n"
     assert (project / "out" / "published.flag").exists()
 
 

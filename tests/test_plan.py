@@ -93,8 +93,8 @@ def test_a_rule_passes_exactly_the_config_values_its_study_uses(cfg):
                                              figure_n=cfg["figures"]["temperature"]["n"])
     assert haff["input"]["series"] == gp.ensemble_series(cfg, "o", fit["ensemble"])
     # a study that takes no options passes none (an empty dict would be a param of its own)
-    velocity = gs.compute_rule("velocity", cfg, "o")["params"]
-    assert "options" not in velocity and "load" not in velocity
+    stiff = gs.compute_rule("stiff", cfg, "o")["params"]
+    assert "options" not in stiff and "load" not in stiff
     # a config value changes the params of exactly the studies that read it
     before = {name: gs.compute_rule(name, cfg, "o")["params"] for name in gs.STUDIES}
     for key, readers in ((("beyond", "late", "decades"), {"late"}), (("haff_fit", "min_points"), {"haff", "calibration", "k_windows", "cost"}),

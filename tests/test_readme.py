@@ -29,10 +29,18 @@ def _outside_results_block(text):
 
 
 def test_readme_is_a_front_page():
-    # the manual lives in docs/; what the README adds around the generated block stays short
-    lines = _outside_results_block((ROOT / "README.md").read_text()).splitlines()
-    assert len(lines) <= 110, len(lines)
+    # the manual lives in docs/, every number in docs/results.md: the README,
+    # its generated table of headline numbers included, stays one page
+    lines = (ROOT / "README.md").read_text().splitlines()
+    assert len(lines) <= 150, len(lines)
     long = [line[:60] for line in lines if len(line) > 200 and not line.startswith("|")]
+    assert not long, long
+
+
+def test_the_generated_results_page_is_tables_and_short_lines():
+    lines = (ROOT / "docs" / "results.md").read_text().splitlines()
+    assert sum(line.startswith("|") for line in lines) > 20, "docs/results.md has few table rows"
+    long = [line[:60] for line in lines if len(line) > 300]
     assert not long, long
 
 

@@ -116,3 +116,24 @@ def test_report_of_the_quick_preset_has_no_docutils_message(quick_workflow):
         assert name in html
     found = SYSTEM_MESSAGE.search(html)
     assert not found, html[max(0, found.start() - 500): found.end() + 500]
+
+
+def test_the_readme_block_is_a_table_of_headlines_each_from_an_existing_table(quick_workflow):
+    import json
+
+    from granular_gas import report
+
+    out = quick_workflow / "out"
+    summaries = {name: json.loads((out / "summaries" / f"{name}.json").read_text()) for name in studies.STUDIES
+                 if (out / "summaries" / f"{name}.json").exists()}
+    rows = report.headline_rows(summaries)
+    with_headline = [s for s in summaries if hasattr(studies.module(s), "headline")]
+    assert len(with_headline) >= 8 and len(rows) >= len(with_headline), (with_headline, rows)
+    for quantity, value, source in rows:
+        assert quantity and value and (out / source).exists(), (quantity, value, source)
+    block = (out / "readme_block.md").read_text()
+    assert block == report.readme_block(summaries) + "\n"  # what the rule wrote
+    assert all(len(line) <= 200 for line in block.splitlines())
+    page = (out / "results.md").read_text()
+    assert page == report.results_page(summaries) and page.count("\n|") > 20
+    assert max(map(len, page.splitlines())) <= 300

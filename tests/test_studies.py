@@ -535,7 +535,7 @@ def test_regularisation_variants_are_paired_seed_by_seed():
     c = tables["convergence"].set_index("parameter")
     assert c.loc[1e-6, "final_ln_T_rel_se"] == pytest.approx(0.3 / math.sqrt(3))
     text = regularization.render(regularization.summarise(tables))
-    assert "Δ ln T at equal τ -0.050 ± 0.000" in text and "(3 pairs)" in text
+    assert "Δ ln T, equal τ" in text and "| t_c = 1e-06 | 3 | -0.050 ± 0.000 |" in text  # variant, pairs, difference
 
 
 def test_a_variant_whose_run_collapsed_before_its_snapshot_leaves_that_seed_out():
@@ -734,7 +734,9 @@ def test_the_default_regularisation_study_pairs_at_least_eight_seeds_per_variant
     out = gc.expand(load())
     study = out["regularization_study"]
     assert study["seeds"] >= 8
-    for scene, model, value, name in gc.regularization_variants(out):
+    from granular_gas.plan import regularization_variants
+
+    for scene, model, value, name in regularization_variants(out):
         ens, own = out["ensembles"][name], out["ensembles"][scene]
         n = ens["n"][0]
         assert min(len(seeds_for(ens, n)), len(seeds_for(own, n))) >= 8, name

@@ -211,7 +211,7 @@ def test_a_published_quick_run_republishes_byte_for_byte(tmp_path, request):
     (repo / "quick.yaml").write_text(yaml.safe_dump(cfg))
     git("commit", "-qam", "publish on")
     proc = snakemake(repo)
-    assert "rule simulate" not in proc.stdout + proc.stderr  # the quick run's results were reused
+    assert "rule simulate:" not in proc.stdout + proc.stderr  # the quick run's results were reused (no simulate job)
     changed = {line[3:] for line in git("status", "--porcelain", "--untracked-files=all").splitlines()}
     gallery = {f"docs/figures/{stem}.png" for figures in studies.FIGURES.values() for stem, _, _ in figures.values()}
     assert "README.md" in changed and changed <= {"README.md", "docs/results.md"} | gallery, changed  # nothing else, nothing untracked

@@ -35,7 +35,8 @@ rule readme_block:
     input:
         SUMMARIES,
     output:
-        f"{OUT}/readme_block.md",
+        block=f"{OUT}/readme_block.md",
+        page=f"{OUT}/results.md",
     log:
         f"{OUT}/logs/readme_block.log",
     params:
@@ -62,12 +63,13 @@ rule timings:
 
 
 rule publish:
-    # refreshes docs/figures/*.png and the README's results block (publish: true).
+    # refreshes docs/figures/*.png, the README's results block and docs/results.md (publish: true).
     # Only the flag is an output: Snakemake would delete the committed gallery
     # if this job failed; the step writes the gallery and README atomically.
     input:
         figures=GALLERY,
-        block=rules.readme_block.output[0],
+        block=rules.readme_block.output.block,
+        page=rules.readme_block.output.page,
     output:
         flag=f"{OUT}/published.flag",
     log:
@@ -76,6 +78,7 @@ rule publish:
         step="publish",
         gallery="docs/figures",
         readme="README.md",
+        results="docs/results.md",
     localrule: True
     run:
         run_step(input, output, params, log)

@@ -120,7 +120,7 @@ def seed_states(run, t_omega0, cut):
     a = run.attrs
     w0 = initial_collision_frequency(int(a["n"]), float(a["length"]), float(a.get("v_max", 1.0)), str(a.get("init", "uniform")))
     n = int(run.attrs["n"])
-    tau_rec, t_rec = np.asarray(run["tau"].values, float), np.asarray(run["t"].values, float)
+    tau_rec, t_rec = np.asarray(run["tau"].values, float), np.asarray(run["physical_time"].values, float)
     htau = np.asarray(run["histogram_tau"].values, float)
     ht = np.interp(htau, tau_rec, t_rec) * w0  # exact at record points
     counts = np.asarray(run["histogram"].values, float)

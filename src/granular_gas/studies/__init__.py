@@ -102,7 +102,7 @@ FIGURES = {
 # (and its captions, which draw nothing), so they belong to no step's digest
 DECLARATIONS = frozenset({"rule_inputs", "rule_load", "rule_options", "ENGINE_STEP", "CAPTIONS", "GALLERY"})
 # the top-level functions of a study that belong to one step only; all else is shared by every step
-STEP_FUNCTIONS = {"summarise": "summarise", "render": "render", "plot": "plot"}
+STEP_FUNCTIONS = {"summarise": ("summarise",), "render": ("render", "headline"), "plot": ("plot",)}
 # package sources that each step depends on besides its study module and what
 # that imports (the engine's own files are covered by the engine digest: a
 # changed engine reruns the simulations, and with them everything downstream)
@@ -190,7 +190,7 @@ def _study_source(name, step):
     (for summarise/render/plot) and everything not owned by another step."""
     path = ROOT / "studies" / f"{name}.py"
     text = path.read_text()
-    others = {f for s, f in STEP_FUNCTIONS.items() if s != step}
+    others = {f for s, names in STEP_FUNCTIONS.items() if s != step for f in names}
     lines = io.StringIO(text).readlines()
     parts = []
     for node in ast.parse(text).body:

@@ -201,15 +201,24 @@ def render(s):
     worst = max(p["sd_rel_se"] for p in s["points"])
     fit = (f"(χ²/dof {m['chi2_per_dof']:.2g}, {m['dof']} dof)" if m["dof"] > 0
            else "(as many parameters as points: the ratios test nothing but the fit)")
-    text = (f"Error calibration (`tables/error_calibration.csv`): at {len(s['points'])} points of the `{s['ensemble']}` ensemble, "
-            f"its own estimator (seed count, record grid, fit window) on {s['replicates']} independent replicates each "
-            f"(seeds no published run uses); the scatter of 2γ over them is known to ± {100 * worst:.1f}% or better. "
-            f"The variance model the quoted errors use is fitted to that scatter: var(2γ of one seed) ∝ {exps[0]} {exps[1]} {fit}. "
-            f"{s['in_range']} of {len(s['points'])} points have quoted se / scatter in {lo:g}–{hi:g} (leave-one-out: the model "
-            "fitted to the other points only)")
+    text = "\n".join([
+        f"Error calibration (`tables/error_calibration.csv`): at {len(s['points'])} points of the `{s['ensemble']}` ensemble,",
+        f"its own estimator (seed count, record grid, fit window) on {s['replicates']} independent replicates each "
+        f"(seeds no published run uses); the scatter of 2γ over them is known to ± {100 * worst:.1f}% or better.",
+        f"The variance model the quoted errors use is fitted to that scatter: var(2γ of one seed) ∝ {exps[0]} {exps[1]} {fit}.",
+        f"{s['in_range']} of {len(s['points'])} points have quoted se / scatter in {lo:g}–{hi:g} (leave-one-out: the model "
+        "fitted to the other points only)"])
     if cut:
         text += f"; {cut} replicate windows ended with the runs (calibration.haff_times too short)"
     return "\n".join([text + ":", ""] + rows)
+
+
+def headline(s):
+    lo, hi = s["accepted"]
+    ratios = [p["ratio"] for p in s["points"]]
+    return [("quoted se of 2γ / its scatter over independent replicates",
+             f"{min(ratios):.2f}–{max(ratios):.2f} at {len(ratios)} published points ({s['in_range']} in {lo:g}–{hi:g}), "
+             f"{s['replicates']} replicates each", "tables/error_calibration.csv")]
 
 
 # the figures' captions (the report's; rendered with the expanded config by

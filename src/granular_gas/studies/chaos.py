@@ -69,6 +69,11 @@ CAPTIONS = {
 }
 
 
+def headline(s):
+    parted = ", ".join(f"α = {r['alpha']:g}: τ = {r['tau_parted']:.3g}" for r in s["alphas"])
+    return [(f"molecular chaos: cooling rate {100 * s['parting']:g}% off its prediction from", parted, "tables/chaos_rates.csv")]
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import chaos
 

@@ -88,6 +88,11 @@ GALLERY = {
 }
 
 
+def headline(s):
+    return [("figure 6: clusters per run (grains in clusters)", f"{s['clusters_per_seed']:.1f} ({100 * s['grains_in_clusters_fraction']:.0f}%), {s['seeds']} runs",
+             "tables/clusters.csv")]
+
+
 def plot(tables, outputs, style):
     from ..plots.figures import clusters
 

@@ -16,6 +16,7 @@ from ..analysis.errors import point_fit
 from ..output import open_run
 from ..theory import k_theory
 from .haff import point_fits
+from .tables import md_table
 
 
 def load(inputs):
@@ -49,11 +50,20 @@ def summarise(tables):
 
 
 def render(s):
-    parts = [f"{r['quantity']} ≤ {r['target']:g}: n = {r['n']:,} with {r['seeds']} seeds ({r['cost_collisions']:.3g} collisions)" if r["reached"]
-             else f"{r['quantity']} ≤ {r['target']:g}: not reached in the ladder" for r in s["soonest"]]
+    rows = [[r["quantity"], f"{r['target']:g}", f"{r['n']:,}", r["seeds"], f"{r['cost_collisions']:.3g}"] if r["reached"]
+            else [r["quantity"], f"{r['target']:g}", "not reached in the ladder", "", ""] for r in s["soonest"]]
     sysp = ", ".join(f"{k} start {100 * v:.2g}%" for k, v in s["systematic"].items())
-    return ("Cheapest way to a statistical error (calibrated variance model, cost in collisions; `tables/soonest.csv`): "
-            + "; ".join(parts) + f". The deviation from the initial kinetic theory, a systematic part no number of seeds removes, reaches {sysp}.")
+    return ("Cheapest way to a statistical error (calibrated variance model, cost in collisions; `tables/soonest.csv`):\n\n"
+            + md_table(["quantity", ":relative se ≤", ":n", ":seeds", ":collisions"], rows)
+            + f"\n\nThe deviation from the initial kinetic theory, a systematic part no number of seeds removes, reaches {sysp}.")
+
+
+def headline(s):
+    reached = [r for r in s["soonest"] if r["reached"]]
+    if not reached:
+        return []
+    r = min(reached, key=lambda r: r["target"])
+    return [(f"cheapest {r['quantity']} ≤ {r['target']:g}", f"n = {r['n']:,}, {r['seeds']} seeds ({r['cost_collisions']:.3g} collisions)", "tables/soonest.csv")]
 
 
 # the figures' captions (the report's; rendered with the expanded config by

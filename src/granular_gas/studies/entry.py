@@ -225,10 +225,12 @@ def merge(smk):
 
 
 def render(smk):
-    """The README's block of numbers: the studies' renders in README order."""
-    from ..report import readme_block
+    """The README's table of headline numbers and the full results page, from the studies' summaries."""
+    from ..report import readme_block, results_page
 
-    write_text(smk.output[0], readme_block({name: read_json(path) for name, path in _summaries(smk.input)}) + "\n")
+    summaries = {name: read_json(path) for name, path in _summaries(smk.input)}
+    write_text(smk.output.block, readme_block(summaries) + "\n")
+    write_text(smk.output.page, results_page(summaries))
 
 
 def timings(smk):
@@ -245,7 +247,7 @@ def timings(smk):
 
 
 def publish(smk):
-    """Copy the PNGs into the committed gallery and splice the block into the README.
+    """Copy the PNGs into the committed gallery, splice the block into the README and write the results page.
 
     The gallery is no output of the rule (Snakemake would delete it when the
     job fails): every file is prepared first, under a temporary name, and
@@ -269,6 +271,8 @@ def publish(smk):
         tmp = stack.enter_context(atomic_path(smk.params.readme))
         with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(text)
+        tmp = stack.enter_context(atomic_path(smk.params.results))
+        shutil.copyfile(smk.input.page, tmp)
     write_text(smk.output.flag, "published\n")
 
 

@@ -12,6 +12,7 @@ import pandas as pd
 from ..analysis.errors import fit_variance_model, model_from_row, model_sd_one, point_table, with_model_errors
 from ..analysis.kfits import k_alpha_fit, k_growth, k_origin, k_small_n, k_vs_largest
 from ..output import open_run
+from .tables import md_table
 
 # Exponents of the variance model, var of one seed's slope ~ (1 - alpha^2)^p n^-q,
 # fixed where an ensemble cannot fit them well: p = 3.16 +- 0.06, q = 1.02 +- 0.04
@@ -228,38 +229,57 @@ def render(s):
               "| n | a (k as α → 1) | b | χ²/dof |", "|---:|---:|---:|---:|"]
     lines += [f"| {r['n']:,} | {_pm(r['a'], r['a_se'])} | {_pm(r['b'], r['b_se'], 3)} | {r['chi2_per_dof']:.2g} ({r['dof']} dof) |" for r in s["k_model"]]
     if s["growth"]:
-        parts = [f"α = {r['alpha']:g}: {r['slope']:+.4f} [{r['ci95'][0]:+.4f}, {r['ci95'][1]:+.4f}]" for r in s["growth"]]
-        text = "Does k grow with n? Slope of k_α against log₁₀ n with its 95% interval, n = " \
-               f"{s['growth'][0]['n_min']:,} … {s['growth'][0]['n_max']:,} (`tables/k_growth.csv`): " + "; ".join(parts)
+        g0 = s["growth"][0]
+        rows = [[f"{r['alpha']:g}", f"{r['slope']:+.4f}", f"[{r['ci95'][0]:+.4f}, {r['ci95'][1]:+.4f}]"] for r in s["growth"]]
         if s["pooled_growth"]:
             p = s["pooled_growth"]
-            text += f"; pooled over α (one slope, an intercept per α): {p['slope']:+.4f} [{p['ci95'][0]:+.4f}, {p['ci95'][1]:+.4f}]"
-        lines += ["", text + "."]
+            rows.append(["pooled (one slope, an intercept per α)", f"{p['slope']:+.4f}", f"[{p['ci95'][0]:+.4f}, {p['ci95'][1]:+.4f}]"])
+        lines += ["", f"Does k grow with n? The slope of k_α against log₁₀ n, n = {g0['n_min']:,} … {g0['n_max']:,} (`tables/k_growth.csv`):", "",
+                  md_table([":α", ":slope per decade of n", ":95% interval"], rows)]
     lines += _small_n_lines(s)
-    old = ", ".join(f"{r['n']:,}: {r['k']:.4f} ± {r['k_se']:.4f} (χ²/dof {r['chi2_per_dof']:.2g})" for r in s["k_old"])
     vm = s["variance_model"]
     a0, a1 = s["alpha_range"]
     if vm["calibrated"]:
         (n0, n1), (c0, c1) = vm["n_range"], vm["alpha_range"]
         exps = " ".join(f"{label}{vm[key]:.2f}" + (" (fixed)" if key in vm["fixed"] else f" ± {vm[key + '_se']:.2f}")
                         for key, label in (("c_exponent", "(1 − α²)^"), ("n_exponent", "n^−")))
-        errors = (f"Errors: one variance model, var(2γ of one seed) ∝ {exps}, fitted to the scatter of 2γ over "
-                  f"{vm['replicates']} independent replicates at each of {vm['points']} points of the `{vm['ensemble']}` ensemble (n = {n0:,} … {n1:,}, "
-                  f"α = {c0:g} … {c1:g}; the calibration scene, χ²/dof {vm['chi2_per_dof']:.2g}). "
+        errors = [f"Errors: one variance model, var(2γ of one seed) ∝ {exps},",
+                  f"fitted to the scatter of 2γ over {vm['replicates']} independent replicates at each of {vm['points']} points of the "
+                  f"`{vm['ensemble']}` ensemble (n = {n0:,} … {n1:,}, α = {c0:g} … {c1:g}; the calibration scene, χ²/dof {vm['chi2_per_dof']:.2g}).",
                   f"This ensemble's own few seeds per point would give (1 − α²)^{vm['own_c_exponent']:.2f} n^−{vm['own_n_exponent']:.2f} "
-                  f"and an sd {vm['own_sd_ratio']:.2f} times the calibrated one (geometric mean over the points). ")
+                  f"and an sd {vm['own_sd_ratio']:.2f} times the calibrated one (geometric mean over the points)."]
     else:
-        errors = (f"Errors: one variance model fitted to this ensemble's own seeds, not calibrated, var(2γ of one seed) ∝ "
-                  f"(1 − α²)^{vm['c_exponent']:.2f} n^−{vm['n_exponent']:.2f} (χ²/dof {vm['chi2_per_dof']:.2g}; exponents fixed: {vm['fixed']}). ")
-    lines += ["", (
-        errors +
-        f"Fit window: ln(T0/T) of the ensemble mean from {s['window_depth'][0]:g} to {s['window_depth'][1]:g}, ending before "
-        f"any collapse onset (engine or stalled clock); {s['ok']} of {s['points']} points fitted from {s['runs']} runs, "
-        f"{s['collapsed_runs']} of which collapsed later ({s['windows_ended_by_collapse']} windows cut short by one). "
-        f"For comparison with the paper only, its single slope k of 2γ against 1 − α² through the origin, per n, "
-        f"α = {a0:g} … {a1:g} (weights from each point's own seeds, as before): {old}."
-    )]
+        errors = [f"Errors: one variance model fitted to this ensemble's own seeds, not calibrated, var(2γ of one seed) ∝ "
+                  f"(1 − α²)^{vm['c_exponent']:.2f} n^−{vm['n_exponent']:.2f} (χ²/dof {vm['chi2_per_dof']:.2g}; exponents fixed: {vm['fixed']})."]
+    lines += ["", *errors,
+              f"Fit window: ln(T0/T) of the ensemble mean from {s['window_depth'][0]:g} to {s['window_depth'][1]:g}, ending before "
+              "any collapse onset (engine or stalled clock);",
+              f"{s['ok']} of {s['points']} points fitted from {s['runs']} runs, {s['collapsed_runs']} of which collapsed later "
+              f"({s['windows_ended_by_collapse']} windows cut short by one).", "",
+              f"For comparison with the paper only, its single slope k of 2γ against 1 − α² through the origin, per n, "
+              f"α = {a0:g} … {a1:g} (weights from each point's own seeds; `tables/k_vs_n.csv`):", "",
+              md_table([":n", ":k", ":χ²/dof"], [[f"{r['n']:,}", _pm(r["k"], r["k_se"]), f"{r['chi2_per_dof']:.2g}"] for r in s["k_old"]])]
     return "\n".join(lines)
+
+
+def headline(s):
+    rows = []
+    top = max(r["n"] for r in s["k_alpha"])
+    for r in s["k_alpha"]:
+        if r["n"] == top and r["alpha"] == 0.9:
+            rows.append((f"k_α = 2γ/(1 − α²) at n = {top:,}, α = 0.9 (kinetic theory 0.9)", _pm(r["k_alpha"], r["se"]), "tables/haff_fits.csv"))
+    for r in s["k_model"]:
+        if r["n"] == top:
+            rows.append((f"k as α → 1 at n = {top:,} (a of k_α = a + b (1 − α²))", _pm(r["a"], r["a_se"]) + f" (χ²/dof {r['chi2_per_dof']:.2g})",
+                         "tables/k_model.csv"))
+    if s["pooled_growth"]:
+        g = s["pooled_growth"]
+        rows.append(("slope of k_α in log₁₀ n, pooled over α (95% interval)", f"{g['slope']:+.4f} [{g['ci95'][0]:+.4f}, {g['ci95'][1]:+.4f}]",
+                     "tables/k_growth.csv"))
+    if s["small_n_pooled"]:
+        p = s["small_n_pooled"]
+        rows.append((f"k_α({p['n_ref']:,}) − k∞, pooled over α (k∞ + d·{p['n_ref']:,}/n)", f"{p['d']:+.4f} ± {p['d_se']:.4f}", "tables/k_small_n.csv"))
+    return rows
 
 
 # the figures' captions (the report's; rendered with the expanded config by

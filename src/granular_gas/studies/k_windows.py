@@ -67,6 +67,14 @@ CAPTIONS = {
 }
 
 
+def headline(s):
+    by = {(r["window"], r["init"], r["boundary"]): r for r in s["rows"]}
+    windows = list(dict.fromkeys(r["window"] for r in s["rows"]))
+    cells = [f"{w} window: " + " / ".join(f"{by[(w, init, 'walls')]['k']:.3f}" for init in ("uniform", "gaussian") if (w, init, "walls") in by)
+             for w in windows]
+    return [("mean k by fit window, uniform / Gaussian start (walls)", "; ".join(cells), "tables/k_windows.csv")]
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import k_windows
 

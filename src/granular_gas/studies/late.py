@@ -313,12 +313,14 @@ def _decades(r):
 
 
 def render(s):
-    lines = [f"Late cooling T ~ t^(−β) on a ring, fitted per seed over the last {s['decades']:g} decades of t ω0 before t_end "
-             f"(mean ± se over seeds); beside it β over each decade of that window and the range of the local exponent β(t) "
-             f"(slope over a sliding {s['local_decades']:g}-decade window, mean over seeds) inside it. Ben-Naim et al.: β = 2/3, as for "
-             "the sticky gas (ballistic aggregation), here started from the same states as the inelastic runs of every α, so that "
-             "β − β_sticky and z − z_sticky are paired seed by seed (pairs in brackets); z: cluster mass ~ t^z, one estimator for "
-             "both gases (the velocity-correlation mass):", "",
+    lines = [f"Late cooling T ~ t^(−β) on a ring (`tables/late_exponent.csv`): β fitted per seed over the last {s['decades']:g} decades "
+             "of t ω0 before t_end (mean ± se over seeds);",
+             f"beside it β over each decade of that window and the range of the local exponent β(t) (slope over a sliding "
+             f"{s['local_decades']:g}-decade window, mean over seeds) inside it.",
+             "Ben-Naim et al.: β = 2/3, as for the sticky gas (ballistic aggregation), here started from the same states as the "
+             "inelastic runs of every α,",
+             "so that β − β_sticky and z − z_sticky are paired seed by seed (pairs in brackets); z: cluster mass ~ t^z, one estimator "
+             "for both gases (the velocity-correlation mass).", "",
              "| gas | α | β | β per decade | local β(t) | β − β_sticky (pairs) | z | z − z_sticky | t ω0 | seeds |",
              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in s["rows"]:
@@ -335,6 +337,22 @@ def render(s):
                      f"{_pm(r['mass_exponent'], r['mass_exponent_se'], 3)} | {_pm(r.get('z_minus_sticky'), r.get('z_minus_sticky_se'), 3)} | "
                      f"{r['t_from']:.3g}–{r['t_to']:.3g} | {r['seeds']} |")
     return "\n".join(lines)
+
+
+def headline(s):
+    rows = []
+    sticky = next((r for r in s["rows"] if r["gas"] == STICKY), None)
+    if sticky is not None:
+        rows.append(("late regime: β of the sticky gas (Ben-Naim et al.: 2/3)", f"{_pm(sticky['beta'], sticky['beta_se'])} ({sticky['seeds']} seeds)",
+                     "tables/late_exponent.csv"))
+    paired = [r for r in s["rows"] if r.get("beta_minus_sticky") is not None]
+    if paired:
+        several = len({(r["regularization"], r["value"]) for r in paired}) > 1
+        cells = ", ".join(f"α = {r['alpha']:g}" + (f" ({r['regularization']} {r['value']:g})" if several else "") + ": "
+                          f"{_pm(r['beta_minus_sticky'], r['beta_minus_sticky_se'], 4)}" for r in paired)
+        rows.append((f"late regime: β − β_sticky, inelastic gas with cutoff, paired ({paired[0]['sticky_pairs']:.0f} pairs)", cells,
+                     "tables/late_exponent.csv"))
+    return rows
 
 
 # the figures' captions (the report's; rendered with the expanded config by

@@ -70,6 +70,10 @@ CAPTIONS = {
 }
 
 
+def headline(m):
+    return [("engine: energy-ledger error (of T0)", f"≤ {m['ledger_error_max']:.1e} over {m['ledger_events_max']:.2g} events", "tables/numerics_error.csv")]
+
+
 def plot(tables, outputs, style):
     from ..plots.accuracy import numerics
 

@@ -15,6 +15,7 @@ import pandas as pd
 from ..analysis.convergence import paired_rows, variant_row
 from ..analysis.ensemble import temperature_series
 from ..output import open_run
+from .tables import md_table
 
 log = logging.getLogger("granular_gas")
 
@@ -67,40 +68,50 @@ def summarise(tables):
 
 
 def _d(r, key, digits=3):
+    """A paired difference ± its se, with decimals enough to show the se's first two digits (at most 6)."""
     m, e = r.get(f"delta_{key}", math.nan), r.get(f"delta_{key}_se", math.nan)
     if not isinstance(m, float) or not math.isfinite(m):
         return "—"
-    return f"{m:+.{digits}f} ± {e:.{digits}f}" if math.isfinite(e) else f"{m:+.{digits}f} (one pair)"
+    if not math.isfinite(e):
+        return f"{m:+.{digits}f} (one pair)"
+    if e == 0 and m == 0:
+        return "identical"
+    if e > 0:
+        digits = min(6, max(digits, 1 - math.floor(math.log10(e))))
+    return f"{m:+.{digits}f} ± {e:.{digits}f}"
+
+
+LABELS = {"final_ln_T_rel": "Δ ln T, equal τ", "ln_T_rel_equal_t": "Δ ln T, equal t", "cluster_fraction": "Δ cluster fraction",
+          "clusters": "Δ clusters"}
+
+
+def _name(r):
+    return f"{'t_c' if r['model'] == 'tc' else 'δ'} = {r['parameter']:g}"
 
 
 def render(s):
     lines = ["Regularisation, paired (`tables/regularization_paired.csv`): every variant starts from the same states as the "
-             "scene's own setting; differences seed by seed, mean ± paired se (n pairs; seeds that collapsed in either run left out):", ""]
+             "scene's own setting; differences seed by seed, mean ± paired se (seeds that collapsed in either run left out)."]
     for scene in dict.fromkeys(r["scene"] for r in s["paired"]):
-        cells = []
-        for r in sorted((r for r in s["paired"] if r["scene"] == scene), key=lambda r: (r["model"], r["parameter"])):
-            name = f"{'t_c' if r['model'] == 'tc' else 'δ'} = {r['parameter']:g}"
-            labels = {"final_ln_T_rel": "Δ ln T at equal τ", "ln_T_rel_equal_t": "at equal t", "cluster_fraction": "Δ cluster fraction",
-                      "clusters": "Δ clusters"}
-            keys = [k[len("delta_"):] for k in r if k.startswith("delta_") and not k.endswith("_se")]
-            parts = [f"{labels.get(k, 'Δ ' + k.replace('kurtosis_tau', 'kurtosis at τ = '))} {_d(r, k)}" for k in keys if _d(r, k) != "—"]
-            cells.append(f"{name} ({r['pairs']} pairs): " + ", ".join(parts))
-        ref = next(r["reference"] for r in s["paired"] if r["scene"] == scene)
-        lines.append(f"* {scene}, against {ref}: " + "; ".join(cells))
-    lines += ["", "Unpaired (`tables/regularization_convergence.csv`): final ln(T/T0), mean ± se over the seeds that reached τ_end, % elastic, collapsed seeds:", ""]
-    variants = s["variants"]
-    for scene in dict.fromkeys(r["scene"] for r in variants):
-        for model in ("tc", "cutoff"):
-            cells = []
-            for r in sorted((r for r in variants if r["scene"] == scene and r["model"] == model), key=lambda r: r["parameter"]):
-                if not math.isfinite(r["final_ln_T_rel"]):
-                    v = "—"
-                elif math.isfinite(r["final_ln_T_rel_se"]):
-                    v = f"{r['final_ln_T_rel']:.2f} ± {r['final_ln_T_rel_se']:.2f} ({r['reached_tau_end']} seeds)"
-                else:
-                    v = f"{r['final_ln_T_rel']:.2f} (one seed)"
-                cells.append(f"{r['parameter']:g}: {v}, {100 * r['regularized_fraction']:.0f}%, {r['collapsed']}/{r['seeds']}")
-            lines.append(f"* {scene}, {'t_c' if model == 'tc' else 'δ'}: " + "; ".join(cells))
+        rows = sorted((r for r in s["paired"] if r["scene"] == scene), key=lambda r: (r["model"], r["parameter"]))
+        keys = list(dict.fromkeys(k[len("delta_"):] for r in rows for k in r if k.startswith("delta_") and not k.endswith("_se")))
+        keys = [k for k in keys if any(_d(r, k) != "—" for r in rows)]  # what this scene measures
+        head = [LABELS.get(k, "Δ " + k.replace("kurtosis_tau", "kurtosis, τ = ")) for k in keys]
+        ref = rows[0]["reference"]
+        lines += ["", f"{scene} scene, against {ref}:", "",
+                  md_table(["variant", ":pairs", *(":" + h for h in head)], [[_name(r), r["pairs"], *(_d(r, k) for k in keys)] for r in rows])]
+    lines += ["", "Unpaired (`tables/regularization_convergence.csv`): final ln(T/T0), mean ± se over the seeds that reached τ_end; "
+              "the percentage of collisions made elastic; collapsed seeds.", ""]
+    table = []
+    for r in sorted(s["variants"], key=lambda r: (r["scene"], r["model"], r["parameter"])):
+        if not math.isfinite(r["final_ln_T_rel"]):
+            v = "—"
+        elif math.isfinite(r["final_ln_T_rel_se"]):
+            v = f"{r['final_ln_T_rel']:.2f} ± {r['final_ln_T_rel_se']:.2f} ({r['reached_tau_end']} seeds)"
+        else:
+            v = f"{r['final_ln_T_rel']:.2f} (one seed)"
+        table.append([r["scene"], _name(r), v, f"{100 * r['regularized_fraction']:.0f}%", f"{r['collapsed']}/{r['seeds']}"])
+    lines.append(md_table(["scene", "variant", ":final ln(T/T0)", ":elastic", ":collapsed"], table))
     return "\n".join(lines)
 
 

@@ -19,6 +19,7 @@ import pandas as pd
 
 from ..simulation import simulate
 from ..workflow import stream_seed
+from .tables import md_table
 
 log = logging.getLogger("granular_gas")
 
@@ -72,11 +73,11 @@ def summarise(tables):
 
 
 def render(s):
-    parts = [f"{'t_c' if r['model'] == 'tc' else 'δ'} = {r['parameter']:g}: {100 * r['zero_time_max']:.3g}% zero-time, "
-             f"smallest gap {r['min_gap_rel']:.1e} L/n, {r['collisions_per_t']:.3g} collisions per unit t, {r['finished']}/{r['runs']} finished"
-             for r in s["rows"]]
-    return (f"Resolution inside clusters (`tables/resolution.csv`; figure-6 case n = {s['n']}, L = {s['length']:g}, to τ = {s['tau_end']:g}; "
-            "largest zero-time fraction over the seeds): " + "; ".join(parts) + ".")
+    rows = [[f"{'t_c' if r['model'] == 'tc' else 'δ'} = {r['parameter']:g}", f"{100 * r['zero_time_max']:.3g}%", f"{r['min_gap_rel']:.1e}",
+             f"{r['collisions_per_t']:.3g}", f"{r['finished']}/{r['runs']}"] for r in s["rows"]]
+    return (f"Resolution inside clusters (`tables/resolution.csv`): the figure-6 case (n = {s['n']}, L = {s['length']:g}) to "
+            f"τ = {s['tau_end']:g} per regularisation; zero-time collisions: the largest fraction over the seeds.\n\n"
+            + md_table(["regularisation", ":zero-time", ":smallest gap (L/n)", ":collisions per unit t", ":finished"], rows))
 
 
 # the figures' captions (the report's; rendered with the expanded config by

@@ -74,6 +74,11 @@ CAPTIONS = {
 }
 
 
+def headline(s):
+    cells = ", ".join(f"α = {r['alpha']:g}: {r['centre_over_peak']:.2f}" for r in s["alphas"])
+    return [(f"P(0)/max P at cooling depth ~{s['depth']:g} (below 1: two peaks)", cells, "tables/velocity_shape.csv")]
+
+
 def plot(tables, outputs, style):
     from ..plots.physics import velocity_shape
 

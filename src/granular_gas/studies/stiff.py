@@ -79,6 +79,10 @@ CAPTIONS = {
 }
 
 
+def headline(s):
+    return [("stiff and extreme cases", f"{s['cases']} runs, each ended with a status; {s['nan_or_inf_cells']} NaN or inf cells", "tables/stiff_cases.csv")]
+
+
 def plot(tables, outputs, style):
     from ..plots.accuracy import stiff_matrix
 

@@ -18,11 +18,18 @@ def write_csv(table, path):
 
 
 def read_csv(path):
-    # "none" and "no collapse" are values, not missing data (see analysis.cases)
+    # "none" and "no collapse" are values, not missing data (see granular_gas.cases)
     try:
         return pd.read_csv(path, keep_default_na=False, na_values=["", "nan", "NaN"])
     except pd.errors.EmptyDataError:  # a table with no rows and no columns (e.g. no growth with one n)
         return pd.DataFrame()
+
+
+def md_table(columns, rows):
+    """A Markdown table: ``columns`` the header cells (a leading ":" right-aligns the column), ``rows`` lists of cells."""
+    head = [c.lstrip(":") for c in columns]
+    rule = ["---:" if c.startswith(":") else "---" for c in columns]
+    return "\n".join("| " + " | ".join(map(str, r)) + " |" for r in [head, rule, *rows])
 
 
 def write_json(data, path):

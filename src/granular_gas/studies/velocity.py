@@ -138,6 +138,15 @@ def render(s):
     return text + f"TC made {100 * s['regularized_fraction']:.1f}% of collisions elastic."
 
 
+def headline(s):
+    stall = next((r for r in s["states"] if r["state"] == "stall" and r["seeds"]), None)
+    if stall is None:
+        return []
+    return [(f"figure 7 at each seed's clock stall: kurtosis; P(|c| > {s['tail_cut']:g}) (Gaussian 3; {100 * stall['gaussian']:.2f}%)",
+             f"{_pm(stall['kurtosis'], stall['kurtosis_se'])}; {_pm(stall['tail'], stall['tail_se'], 3, 100)}% ({stall['wings']} tails, "
+             f"{stall['seeds']} seeds)", "tables/velocity_moments.csv")]
+
+
 # the figures' captions (the report's; rendered with the expanded config by
 # str.format, e.g. {figures[clusters][min_grains]})
 CAPTIONS = {
