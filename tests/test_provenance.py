@@ -114,10 +114,19 @@ def _comments(path):
     return "\n".join(line.split("#", 1)[1] for line in path.read_text().splitlines() if "#" in line)
 
 
+GENERATED_PAGE = "results.md"
+
+
+def test_the_results_page_is_the_workflows_own():
+    # docs/results.md is published whole by the workflow, never edited: it starts with report.PAGE_HEADER
+    assert (ROOT / "docs" / GENERATED_PAGE).read_text().startswith(report.PAGE_HEADER)
+
+
 def _scanned():
     yield "README.md", _outside_block((ROOT / "README.md").read_text())
     for path in sorted((ROOT / "docs").glob("*.md")):
-        yield str(path.relative_to(ROOT)), path.read_text()
+        if path.name != GENERATED_PAGE:  # written whole by the workflow (report.results_page)
+            yield str(path.relative_to(ROOT)), path.read_text()
     for path in [ROOT / "config.yaml", *sorted((ROOT / "workflow" / "presets").glob("*.yaml"))]:
         yield f"{path.relative_to(ROOT)} (comments)", _comments(path)
 
