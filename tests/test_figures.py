@@ -136,7 +136,8 @@ def quick_tables(quick_workflow):
 
 
 # figures drawn by functions another change is rewriting; their known defects are listed here
-KNOWN = {"late": "late_regime: markers of one variant under another's in the sticky-gas panel (plots/late.py)"}
+# figures with a known layout defect on the quick run (xfail with the reason); none at present
+KNOWN = {}
 
 
 @pytest.mark.workflow
