@@ -299,7 +299,9 @@ CAPTIONS = {
         'Figure 3 of the paper: ln(T/T0) against (1 - alpha^2) tau, the time in Haff times, same runs as '
         "figure 2. On this axis Haff's law is one straight line for every alpha, ln(T/T0) = -k (1 - "
         "alpha^2) tau: dotted, k = 1; dashed, k = 0.9, the uniform start's initial rate. Each curve "
-        'leaves it where its gas stops cooling homogeneously (crosses: collapse onsets). Shaded: the '
+        'leaves it where its gas stops cooling homogeneously (crosses: collapse onsets); past an onset it '
+        'flattens, since tau then counts the collisions inside the collapsing cluster while the rest of '
+        'the gas, which holds T, hardly collides. Shaded: the '
         'objective fit window, the same cooling depth for every alpha ({haff_fit[depth]} e-folds of the '
         'ensemble mean, ending before any collapse; a bar marks a window that a collapse cut short); the '
         'slopes fitted there are the 2 gamma of figure 4 and of the table haff_fits.csv.'
