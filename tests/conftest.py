@@ -120,6 +120,20 @@ def copy_workflow(dst):
     (dst / "quick.yaml").write_text(yaml.safe_dump(quick))
 
 
+@pytest.fixture
+def package_copy(tmp_path, monkeypatch):
+    """A copy of the package's sources that granular_gas.studies digests instead of the real ones
+    (for tests that edit a source and watch which digests change)."""
+    from granular_gas import studies
+
+    root = tmp_path / "granular_gas"
+    shutil.copytree(studies.ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(studies, "ROOT", root)
+    studies.digest.cache_clear()
+    yield root
+    studies.digest.cache_clear()
+
+
 @contextlib.contextmanager
 def restored(path):
     """``path`` put back byte for byte, with its times, however the block ends

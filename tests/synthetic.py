@@ -43,14 +43,19 @@ def run(seed, n=1000, alpha=0.9, tau=None, ln_T=None, t=None, init="uniform", bo
     return ds
 
 
-def haff_runs(n, alpha, seeds, k=0.9, noise=0.0, tau_end=None, points=81, rng=None):
-    """Runs whose ln T falls exactly as Haff's law with 2 gamma = k (1 - alpha^2), plus white noise."""
+def haff_runs(n, alpha, seeds, k=0.9, noise=0.0, tau_end=None, points=81, rng=None, haff_clock=False):
+    """Runs whose ln T falls exactly as Haff's law with 2 gamma = k (1 - alpha^2), plus white noise.
+
+    The physical clock is t = tau, or with ``haff_clock`` the one Haff's law gives (dt/dtau ∝ T^(-1/2));
+    t = tau reads as a stalling clock where T has fallen far (a collapse at the same Haff time for
+    every alpha), which figure tests that go that deep must avoid."""
     rng = rng or np.random.default_rng(0)
     two_gamma = k * (1 - alpha * alpha)
     tau = np.linspace(0.0, tau_end if tau_end is not None else 3.0 / two_gamma, points)
+    t = (np.exp(0.5 * two_gamma * tau) - 1) / (0.5 * two_gamma) if haff_clock else tau
     out = []
     for s in seeds:
         y = -two_gamma * tau + noise * rng.standard_normal(tau.size)
         y[0] = 0.0
-        out.append(run(s, n=n, alpha=alpha, tau=tau, ln_T=y, t=np.maximum(tau, 1e-300)))
+        out.append(run(s, n=n, alpha=alpha, tau=tau, ln_T=y, t=np.maximum(t, 1e-300)))
     return out

@@ -148,30 +148,14 @@ def test_quick_figures_have_clean_layouts(study, quick_tables, tmp_path):
 
 
 # -- figures 2-5 at the size of the default run (synthetic tables) ---------------
-def haff_runs_with_clock(n, alpha, seeds, k, noise, tau_end, rng, points=81):
-    """Runs whose ln T falls as Haff's law with 2 gamma = k (1 - alpha^2), plus white noise, and whose
-    physical clock runs as Haff's law says, dt/dtau ∝ T^(-1/2) (a clock t = tau would read as stalling:
-    a collapse at the same Haff time for every alpha)."""
-    from synthetic import run
-
-    two_gamma = k * (1 - alpha * alpha)
-    tau = np.linspace(0.0, tau_end, points)
-    t = (np.exp(0.5 * two_gamma * tau) - 1) / (0.5 * two_gamma)
-    out = []
-    for s in seeds:
-        y = -two_gamma * tau + noise * rng.standard_normal(tau.size)
-        y[0] = 0.0
-        out.append(run(s, n=n, alpha=alpha, tau=tau, ln_T=y, t=np.maximum(t, 1e-300)))
-    return out
-
-
 def haff_tables(ns=(1000, 3000, 10_000, 30_000, 100_000, 300_000, 1_000_000), alphas=(0.6, 0.7, 0.8, 0.9, 0.95, 0.98), figure_n=10_000, seeds=3):
     """The haff study's own tables at the size of the default run, from synthetic runs (k ~ 0.9, noisy, 8 Haff times)."""
     from granular_gas.analysis.ensemble import temperature_series
     from granular_gas.studies import haff
+    from synthetic import haff_runs
 
     rng = np.random.default_rng(1)
-    series = [temperature_series(haff_runs_with_clock(n, a, range(seeds), k=0.9 - 0.04 * a**4, noise=0.02 / np.sqrt(n / 1000),
+    series = [temperature_series(haff_runs(n, a, range(seeds), haff_clock=True, k=0.9 - 0.04 * a**4, noise=0.02 / np.sqrt(n / 1000),
                                                       tau_end=8 / (1 - a * a), rng=rng))
               for n in ns for a in alphas]
     return haff.compute({"series": series}, depth=(0.0, 1.0), collapse_margin=0.9, min_points=5, figure_n=figure_n)

@@ -2,7 +2,6 @@
 and each study's compute rule made from its declarations (granular_gas.studies.compute_rule)."""
 
 import copy
-import shutil
 
 import pytest
 import yaml
@@ -118,12 +117,10 @@ def test_the_late_rule_reads_every_variant_and_the_sticky_table(cfg):
     assert [p for _, _, points in groups for point in points for p in point] == rule["input"]["runs"]
 
 
-def test_a_declaration_belongs_to_no_step_s_digest(tmp_path, monkeypatch):
+def test_a_declaration_belongs_to_no_step_s_digest(package_copy):
     # a rule's inputs and options are its params already: editing how a study
     # declares them must not rerun its steps, nor must the studies' registry
-    root = tmp_path / "granular_gas"
-    shutil.copytree(gs.ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(gs, "ROOT", root)
+    root = package_copy
 
     def digests():
         gs.digest.cache_clear()

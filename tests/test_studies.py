@@ -434,12 +434,8 @@ def test_run_paths_parse_back():
     assert parse_run_path(path.replace("runs", "logs/simulate").replace(".nc", ".log")) == ("haff", 1000, 0.95, 3)
 
 
-def test_digests_follow_exactly_the_sources_of_each_step(tmp_path, monkeypatch):
-    import shutil
-
-    root = tmp_path / "granular_gas"
-    shutil.copytree(gs.ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(gs, "ROOT", root)
+def test_digests_follow_exactly_the_sources_of_each_step(package_copy):
+    root = package_copy
 
     def digests():
         gs.digest.cache_clear()
@@ -701,25 +697,23 @@ def test_study_sources_are_cut_as_ast_cuts_them():
 
 
 @pytest.mark.parametrize("form", [
-    "from granular_gas.analysis.distributions import grain_kurtosis, pooled_histograms",
-    "import granular_gas.analysis.distributions as _d\ngrain_kurtosis, pooled_histograms = _d.grain_kurtosis, _d.pooled_histograms",
-    "from ..analysis import distributions as _d\ngrain_kurtosis, pooled_histograms = _d.grain_kurtosis, _d.pooled_histograms",
+    "from granular_gas.analysis.distributions import seed_states, tail_excess",
+    "import granular_gas.analysis.distributions as _d\nseed_states, tail_excess = _d.seed_states, _d.tail_excess",
+    "from ..analysis import distributions as _d\nseed_states, tail_excess = _d.seed_states, _d.tail_excess",
 ])
-def test_a_digest_follows_absolute_and_package_imports(tmp_path, monkeypatch, form):
+def test_a_digest_follows_absolute_and_package_imports(package_copy, form):
     # the stale-velocity case: imported absolutely (or as a module of a
     # package), an edited estimator must still change the study's digest, or
     # its tables are not rebuilt
-    import shutil
-
-    root = tmp_path / "granular_gas"
-    shutil.copytree(gs.ROOT, root, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(gs, "ROOT", root)
+    root = package_copy
     study = root / "studies" / "velocity.py"
-    study.write_text(study.read_text().replace("from ..analysis.distributions import grain_kurtosis, pooled_histograms", form))
+    relative = "from ..analysis.distributions import seed_states, tail_excess"
+    assert relative in study.read_text()  # the import this test rewrites is the study's own
+    study.write_text(study.read_text().replace(relative, form))
     gs.digest.cache_clear()
     before = gs.digest("velocity", "compute")
     estimator = root / "analysis" / "distributions.py"
-    estimator.write_text(estimator.read_text().replace("def grain_kurtosis(runs):", "def grain_kurtosis(runs):  # a change"))
+    estimator.write_text(estimator.read_text().replace("def tail_excess(", "def tail_excess(  # a change\n   "))
     gs.digest.cache_clear()
     assert gs.digest("velocity", "compute") != before
     gs.digest.cache_clear()
