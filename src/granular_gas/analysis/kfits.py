@@ -51,6 +51,23 @@ def k_alpha_fit(table, se_column="k_alpha_se", degree=1, by_n=True):
 # -- (c) does k grow with n? ------------------------------------------------------------
 
 
+def _lines_in_n(t, x_of_n, min_n, se_column):
+    """Weighted straight lines of k_alpha against x(n): per alpha with at least ``min_n`` distinct n,
+    then pooled over those alphas (an intercept per alpha, one common slope, the last coefficient).
+    Yields ``(alpha or "pooled", its rows, the wls fit, x)``; the pooled fit needs three points."""
+    for alpha, g in t.groupby("alpha"):
+        if g["n"].nunique() < min_n:
+            continue
+        x = x_of_n(g["n"].values.astype(float))
+        yield float(alpha), g, wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values), x
+    keep = t[t.groupby("alpha")["n"].transform("nunique") >= min_n]
+    if len(keep) >= 3:
+        alphas = np.sort(keep["alpha"].unique())
+        x = x_of_n(keep["n"].values.astype(float))
+        X = np.column_stack([(keep["alpha"].values == a).astype(float) for a in alphas] + [x])
+        yield "pooled", keep, wls(X, keep["k_alpha"].values, keep[se_column].values), x
+
+
 def k_growth(table, se_column="k_alpha_se"):
     """Slope of k_alpha against log10 n: per alpha, and pooled (one slope, an intercept per alpha).
 
@@ -69,24 +86,14 @@ def k_growth(table, se_column="k_alpha_se"):
         return {**extra, "slope": s, "slope_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
                 "slope_se_scaled": scaled, "ci95_low": s - Z95 * scaled, "ci95_high": s + Z95 * scaled}
 
-    for alpha, g in t.groupby("alpha"):
-        if g["n"].nunique() < 2:
-            continue
-        x = np.log10(g["n"].values.astype(float))
-        f = wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values)
-        rows.append(summary(f, 1, {"alpha": float(alpha), "points": int(len(g)),
-                                   "n_min": int(g["n"].min()), "n_max": int(g["n"].max()),
-                                   "k_at_n_min": float(f["beta"][0] + f["beta"][1] * x.min())}))
-    per_alpha = pd.DataFrame(rows)
     pooled = {}
-    keep = t[t.groupby("alpha")["n"].transform("nunique") >= 2]
-    if len(keep) >= 3:
-        alphas = np.sort(keep["alpha"].unique())
-        X = np.column_stack([(keep["alpha"].values == a).astype(float) for a in alphas]
-                            + [np.log10(keep["n"].values.astype(float))])
-        f = wls(X, keep["k_alpha"].values, keep[se_column].values)
-        pooled = summary(f, len(alphas), {"alpha": "pooled", "points": int(len(keep)),
-                                          "n_min": int(keep["n"].min()), "n_max": int(keep["n"].max())})
+    for alpha, g, f, x in _lines_in_n(t, np.log10, 2, se_column):
+        extra = {"alpha": alpha, "points": int(len(g)), "n_min": int(g["n"].min()), "n_max": int(g["n"].max())}
+        if alpha == "pooled":
+            pooled = summary(f, len(f["beta"]) - 1, extra)
+        else:
+            rows.append(summary(f, 1, {**extra, "k_at_n_min": float(f["beta"][0] + f["beta"][1] * x.min())}))
+    per_alpha = pd.DataFrame(rows)
     return per_alpha, pooled
 
 
@@ -152,24 +159,14 @@ def k_small_n(table, se_column="k_alpha_se", n_ref=N_REF):
         return {**extra, "n_ref": int(n_ref), "d": d, "d_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
                 "rejected": rejected, "d_se_scaled": scaled, "z": d / scaled if scaled > 0 else math.nan}
 
-    for alpha, g in t.groupby("alpha"):
-        if g["n"].nunique() < 3:
-            continue
-        x = n_ref / g["n"].values.astype(float)
-        f = wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values)
-        rows.append(summary(f, 1, {"alpha": float(alpha), "points": int(len(g)), "n_min": int(g["n"].min()),
-                                   "n_max": int(g["n"].max()), "k_inf": float(f["beta"][0]),
-                                   "k_inf_se": float(math.sqrt(f["cov"][0, 0]))}))
-    per_alpha = pd.DataFrame(rows)
     pooled = {}
-    keep = t[t.groupby("alpha")["n"].transform("nunique") >= 3]
-    if keep["alpha"].nunique() >= 1 and len(keep) >= 3:
-        alphas = np.sort(keep["alpha"].unique())
-        X = np.column_stack([(keep["alpha"].values == a).astype(float) for a in alphas]
-                            + [n_ref / keep["n"].values.astype(float)])
-        f = wls(X, keep["k_alpha"].values, keep[se_column].values)
-        pooled = summary(f, len(alphas), {"alpha": "pooled", "points": int(len(keep)), "n_min": int(keep["n"].min()),
-                                          "n_max": int(keep["n"].max()), "k_inf": math.nan, "k_inf_se": math.nan})
+    for alpha, g, f, _ in _lines_in_n(t, lambda n: n_ref / n, 3, se_column):
+        extra = {"alpha": alpha, "points": int(len(g)), "n_min": int(g["n"].min()), "n_max": int(g["n"].max())}
+        if alpha == "pooled":
+            pooled = summary(f, len(f["beta"]) - 1, {**extra, "k_inf": math.nan, "k_inf_se": math.nan})
+        else:
+            rows.append(summary(f, 1, {**extra, "k_inf": float(f["beta"][0]), "k_inf_se": float(math.sqrt(f["cov"][0, 0]))}))
+    per_alpha = pd.DataFrame(rows)
     return per_alpha, pooled
 
 
