@@ -186,7 +186,7 @@ figures:
   clusters: {ensemble: cluster, seed: 0, gap_fraction: 0.1, min_grains: 10}
   # figure 7 at these physical times t omega0 (initial collision times; the
   # clock stalls at about 390-420 in this case), and at each seed's stall
-  velocity: {ensemble: velocity, t_omega0: [0, 5, 10, 20, 40, 70, 100, 150, 200, 250, 300], tail_cut: 3.0}
+  velocity: {ensemble: velocity, t_omega0: [0, 5, 10, 20, 40, 70, 100, 150, 200, 250, 300]}
   style: {cmap: viridis}
 
 # -- how far to trust each number, and what it costs ---------------------------
@@ -283,5 +283,4 @@ beyond:
     gap_fraction: 0.1              # clusters: separated by gaps > 0.1 L/n
     profile_grains: 10000
     sticky_points: 161
-    local_decades: 0.5             # the local exponent beta(t): slope over a sliding half-decade of t
   shape: shape
