@@ -10,7 +10,7 @@ from .style import colours, figure, save
 def error_vs_cost(gamma, outputs):
     """One panel per start: the relative se of 2 gamma against the collisions of
     the S seeds a point uses (S: the ladder's seeds per point), from the
-    calibrated variance model (lines) and from the S seeds' own scatter
+    variance model fitted to the ladder's own seeds (lines) and from the S seeds' own scatter
     (dots), with cost^(-1/2) and the systematic deviation from the initial
     kinetic theory.  The y axis spans the systematic line as well; the legend
     sits below the panels."""
@@ -45,7 +45,7 @@ def error_vs_cost(gamma, outputs):
     axes[0, 0].set_ylabel("relative error of 2γ")
     handles = [Line2D([], [], color=cols[n], lw=1.2, marker="o", ms=3, label=f"n = {n:,}") for n in ns]
     handles += [
-        Line2D([], [], color="0.3", lw=1.2, label="line: calibrated variance model"),
+        Line2D([], [], color="0.3", lw=1.2, label="line: variance model of the ladder's seeds"),
         Line2D([], [], color="0.3", ls="none", marker="o", ms=3, label="dot: sample se of the S seeds"),
         Line2D([], [], color="0.4", ls=":", lw=0.9, label="∝ cost^(−1/2)"),
         Line2D([], [], color="tab:red", ls="--", lw=0.9, label="|2γ / theory − 1| (systematic)"),

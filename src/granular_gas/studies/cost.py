@@ -53,7 +53,7 @@ def render(s):
     rows = [[r["quantity"], f"{r['target']:g}", f"{r['n']:,}", r["seeds"], f"{r['cost_collisions']:.3g}"] if r["reached"]
             else [r["quantity"], f"{r['target']:g}", "not reached in the ladder", "", ""] for r in s["soonest"]]
     sysp = ", ".join(f"{k} start {100 * v:.2g}%" for k, v in s["systematic"].items())
-    return ("Cheapest way to a statistical error (calibrated variance model, cost in collisions; `tables/soonest.csv`):\n\n"
+    return ("Cheapest way to a statistical error (the variance model fitted to the ladder's own seeds, cost in collisions; `tables/soonest.csv`):\n\n"
             + md_table(["quantity", ":relative se ≤", ":n", ":seeds", ":collisions"], rows)
             + f"\n\nThe deviation from the initial kinetic theory, a systematic part no number of seeds removes, reaches {sysp}.")
 
@@ -73,7 +73,7 @@ CAPTIONS = {
         'Relative statistical error of 2 gamma at alpha = 0.9, for the uniform (left) and the Gaussian '
         "(right) start, against the engine's work: the grain-grain collisions of the S seeds a point "
         'uses, for a ladder of n (colours) and numbers of seeds S (the title lists them). Lines: the '
-        "calibrated variance model's error; dots: the error estimated from the S seeds of each point "
+        "variance model's error (fitted to the ladder's own seeds); dots: the error estimated from the S seeds of each point "
         'alone; dotted: a line proportional to cost^(-1/2); dashed red, with its value: the deviation of '
         '2 gamma from kinetic theory (0.9 (1 - alpha^2) uniform, 1 - alpha^2 Gaussian), a systematic part'
         ' that more seeds do not remove. soonest.csv names the cheapest (n, seeds) reaching each target '
