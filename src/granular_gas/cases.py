@@ -12,7 +12,6 @@ import time
 
 import numpy as np
 
-from .simulation import simulate
 from .state import initial_state
 from .params import ParameterError, RunParameters
 
@@ -85,6 +84,8 @@ def describe_run(ds):
 
 def run_case(kw):
     """Run one case; a parameter the engine rejects is a row too (with its message)."""
+    from .simulation import simulate  # here, not above: the workflow checks the cases at every start, without the engine
+
     t0 = time.perf_counter()
     try:
         ds = simulate(**kw)
@@ -108,6 +109,8 @@ def exact_elastic_positions(x0, v0, length, t):
 def elastic_error(kw):
     """Run an elastic case to t_end with its final state; the largest position
     error against the exact solution, in units of the mean gap L/n."""
+    from .simulation import simulate
+
     params = RunParameters(**dict(kw, final_state=True))
     ds = simulate(params=params)
     x0, v0, _ = initial_state(params)

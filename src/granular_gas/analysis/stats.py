@@ -1,24 +1,28 @@
 """Small statistics: the log of a sample variance, weighted least squares, a
 chi-squared quantile, and when to inflate an error by sqrt(chi2/dof).  The
-special functions and the quantile are scipy's."""
+special functions and the quantile are scipy's (imported where used: scipy.special
+takes 0.3 s to load, and the workflow imports this module at every start)."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from scipy import special
 
 Z95 = 1.959963984540054
 
 
 def log_variance_bias(dof):
     """E[ln s^2] - ln sigma^2 for a normal sample variance with ``dof`` degrees of freedom."""
+    from scipy import special
+
     return float(special.digamma(0.5 * dof)) - math.log(0.5 * dof)
 
 
 def log_variance_var(dof):
     """var[ln s^2] for a normal sample variance with ``dof`` degrees of freedom."""
+    from scipy import special
+
     return float(special.polygamma(1, 0.5 * dof))
 
 
@@ -48,6 +52,8 @@ def wls(X, y, se):
 
 def chi2_quantile95(dof):
     """The 95 % point of chi^2 with ``dof`` degrees of freedom."""
+    from scipy import special
+
     return float(special.chdtri(dof, 0.05))  # the inverse of chi^2's survival function
 
 

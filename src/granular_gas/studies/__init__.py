@@ -147,27 +147,38 @@ def _imports(relative, text):
     package = pathlib.PurePosixPath(relative).parent.parts
     top = __name__.split(".")[0]
     found = []
-    for node in ast.walk(ast.parse(text)):
-        if isinstance(node, ast.Import):
-            for alias in node.names:
-                parts = alias.name.split(".")
-                if parts[0] == top:
-                    found += _module_files(parts[1:])
+    for level, name, names in _import_statements(text):
+        if level is None:  # ``import a.b``
+            parts = name.split(".")
+            if parts[0] == top:
+                found += _module_files(parts[1:])
             continue
-        if not isinstance(node, ast.ImportFrom):
-            continue
-        if node.level == 0:
-            parts = (node.module or "").split(".")
+        if level == 0:
+            parts = (name or "").split(".")
             if parts[0] != top:
                 continue
             base = parts[1:]
         else:
-            base = list(package[: len(package) - (node.level - 1)] if node.level > 1 else package)
-            base += node.module.split(".") if node.module else []
+            base = list(package[: len(package) - (level - 1)] if level > 1 else package)
+            base += name.split(".") if name else []
         found += _module_files(base)
-        for alias in node.names:  # ``from .a import b``: b may be a module a/b.py
-            found += _module_files(base + [alias.name])
+        for alias in names:  # ``from .a import b``: b may be a module a/b.py
+            found += _module_files(base + [alias])
     return [f for f in dict.fromkeys(found) if f not in PACKAGE_INITS]
+
+
+@functools.lru_cache(maxsize=None)
+def _import_statements(text):
+    """``(level, module, names)`` of every import statement in ``text``, at any depth
+    (``level`` None for ``import a.b``, one entry per name): a pure function of the
+    text, kept once per text, as a workflow start digests every step of every study."""
+    found = []
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Import):
+            found += [(None, alias.name, ()) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            found.append((node.level, node.module, tuple(alias.name for alias in node.names)))
+    return tuple(found)
 
 
 def _closure(relative, text):
@@ -188,8 +199,12 @@ def _closure(relative, text):
 def _study_source(name, step):
     """The source of study ``name`` that ``step`` depends on: its own function
     (for summarise/render/plot) and everything not owned by another step."""
-    path = ROOT / "studies" / f"{name}.py"
-    text = path.read_text()
+    return _step_source((ROOT / "studies" / f"{name}.py").read_text(), step)
+
+
+@functools.lru_cache(maxsize=None)
+def _step_source(text, step):
+    """:func:`_study_source` of a study's source ``text`` (a pure function of the text)."""
     others = {f for s, names in STEP_FUNCTIONS.items() if s != step for f in names}
     lines = io.StringIO(text).readlines()
     parts = []
