@@ -53,7 +53,8 @@ def page_commands():
 # (pattern, how it is checked): the first pattern that matches a command decides
 CHECKS = [
     (r"^python3 -m venv \.venv$", "setup"),
-    (r"^\.venv/bin/pip install -c constraints\.txt -e '\.\[(workflow|test)\]'$", "setup"),
+    (r"^\.venv/bin/pip install -c constraints\.txt uv$", "setup"),
+    (r"^\.venv/bin/uv pip install -c constraints\.txt -e '\.\[(workflow|test)\]'$", "setup"),
     (r"^\.venv/bin/python -m pytest$", "setup"),
     (r"^\. \.venv/bin/activate$", "activate"),
     (r"^pip install snakemake-executor-plugin-slurm$", "installed"),
