@@ -12,7 +12,6 @@ import time
 
 import numpy as np
 
-from .state import initial_state
 from .params import ParameterError, RunParameters
 
 NO_COLLAPSE = "no collapse"
@@ -84,7 +83,8 @@ def describe_run(ds):
 
 def run_case(kw):
     """Run one case; a parameter the engine rejects is a row too (with its message)."""
-    from .simulation import simulate  # here, not above: the workflow checks the cases at every start, without the engine
+    # the engine is imported here, not above: the workflow checks the cases at every start, without it
+    from .simulation import simulate
 
     t0 = time.perf_counter()
     try:
@@ -110,6 +110,7 @@ def elastic_error(kw):
     """Run an elastic case to t_end with its final state; the largest position
     error against the exact solution, in units of the mean gap L/n."""
     from .simulation import simulate
+    from .state import initial_state
 
     params = RunParameters(**dict(kw, final_state=True))
     ds = simulate(params=params)

@@ -173,12 +173,24 @@ def _import_statements(text):
     (``level`` None for ``import a.b``, one entry per name): a pure function of the
     text, kept once per text, as a workflow start digests every step of every study."""
     found = []
-    for node in ast.walk(ast.parse(text)):
+    for node in _statements(ast.parse(text).body):
         if isinstance(node, ast.Import):
             found += [(None, alias.name, ()) for alias in node.names]
         elif isinstance(node, ast.ImportFrom):
             found.append((node.level, node.module, tuple(alias.name for alias in node.names)))
     return tuple(found)
+
+
+def _statements(body):
+    """Every statement in ``body``, nested ones included (an import is a statement:
+    walking statements alone finds them all, and skips the expressions that make
+    up most of a module's nodes)."""
+    for node in body:
+        yield node
+        for value in ast.iter_fields(node):
+            block = value[1]
+            if isinstance(block, list) and block and isinstance(block[0], (ast.stmt, ast.excepthandler, ast.match_case)):
+                yield from _statements(block)
 
 
 def _closure(relative, text):
