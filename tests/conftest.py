@@ -35,9 +35,15 @@ def _compile_once(tmp_path_factory):
     """
     import fcntl
 
+    import compileall
+
     lock = run_folder(tmp_path_factory) / "granular-gas-compile.lock"
     with open(lock, "w") as f:
         fcntl.flock(f, fcntl.LOCK_EX)
+        # the package's bytecode too, for the ~80 Python and Snakemake subprocesses
+        # (and the workflow copies, which copy __pycache__): with PYTHONDONTWRITEBYTECODE
+        # set, as on some CI machines, each would compile every module again (~0.5 s)
+        compileall.compile_dir(ROOT / "src" / "granular_gas", quiet=1)
         gg.warm_up()
 
 

@@ -54,7 +54,7 @@ def page_commands():
 CHECKS = [
     (r"^python3 -m venv \.venv$", "setup"),
     (r"^\.venv/bin/pip install -c constraints\.txt uv$", "setup"),
-    (r"^\.venv/bin/uv pip install -c constraints\.txt -e '\.\[(workflow|test)\]'$", "setup"),
+    (r"^\.venv/bin/uv pip install --compile-bytecode -c constraints\.txt -e '\.\[(workflow|test)\]'$", "setup"),
     (r"^\.venv/bin/python -m pytest$", "setup"),
     (r"^\. \.venv/bin/activate$", "activate"),
     (r"^pip install snakemake-executor-plugin-slurm$", "installed"),
