@@ -273,7 +273,7 @@ def test_a_quoted_model_too_large_shows_its_ratio():
     # the audit's case: the true scatter is 0.845 of what the quoted model says; the ratio says 1/0.845
     rng = np.random.default_rng(13)
     pts = C.point_scatter(synthetic_replicates(rng, PUBLISHED, R=220, A=A_TRUE * 0.845**2))
-    quoted = {"ln_A": math.log(A_TRUE), "c_exponent": 3.0, "c_curvature": 0.0, "n_exponent": 1.0, "cov": np.zeros((4, 4)).tolist()}
+    quoted = {"ln_A": math.log(A_TRUE), "c_exponent": 3.0, "n_exponent": 1.0, "cov": np.zeros((3, 3)).tolist()}
     t = C.calibration_ratios(pts, quoted)
     w = 1 / t["ratio_se"] ** 2
     mean = float(np.sum(w * t["ratio"]) / np.sum(w))
@@ -291,31 +291,6 @@ def test_leave_one_out_sees_a_point_the_model_does_not_fit():
     assert t.loc[bad, "ratio_loo"] == pytest.approx(1 / 1.4, abs=0.12)
     assert t.loc[bad, "ratio_loo"] < t.loc[bad, "ratio"] < 1.0
     assert m["chi2_per_dof"] > 2.0
-
-
-def test_a_bent_alpha_exponent_is_recovered_where_planted_and_absent_where_not():
-    # ln var_1 = ln A + p c + r c^2 - q ln n, c = ln(1 - alpha^2): planted r = 0.1 (the size the
-    # default run's calibration measures), the bent model finds it and the straight one fits worse
-    from granular_gas.studies.calibration import model_shape
-
-    r_true = 0.1
-    bend = {(n, a): math.exp(0.5 * r_true * math.log(1 - a * a) ** 2) for n, a, _ in PUBLISHED}
-    rng = np.random.default_rng(16)
-    pts = C.point_scatter(synthetic_replicates(rng, PUBLISHED, R=220, factor=bend))
-    shape = model_shape(pts)
-    assert shape == {"c_exponent": None, "c_curvature": None, "n_exponent": None}  # 9 points over 4 alpha: all fitted
-    bent, straight = E.fit_scatter_model(pts, **shape), E.fit_scatter_model(pts)
-    assert abs(bent["c_curvature"] - r_true) < 3 * bent["c_curvature_se"] and bent["c_curvature_se"] < 0.06
-    assert straight["c_curvature"] == 0.0 and straight["c_curvature_se"] == 0.0
-    assert straight["chi2_per_dof"] > bent["chi2_per_dof"]
-    t = C.calibration_ratios(pts, bent, **shape)
-    assert (np.abs(t["ratio"] - 1) < 3.5 * t["ratio_se"]).all()
-    # without a bend, the fitted one is zero within its error
-    flat = C.point_scatter(synthetic_replicates(np.random.default_rng(17), PUBLISHED, R=220))
-    assert abs(E.fit_scatter_model(flat, **model_shape(flat))["c_curvature"]) < 3 * bent["c_curvature_se"]
-    # too few points to fit the bend: it is held at zero
-    few = pts[pts["n"] <= 3000]
-    assert model_shape(few)["c_curvature"] == 0.0
 
 
 def test_a_variance_model_survives_its_table_row():

@@ -589,10 +589,9 @@ def test_calibration_scene_replicates_published_points_on_fresh_seeds():
         seeds = {kwargs(r, s)["seed"] for r in range(6) for s in range(S)}
         assert len(seeds) == 6 * S
         assert not seeds & {stream_seed("haff", n, alpha, i) for i in range(10 * 6 * S)}
-    # the model the haff study quotes is the one fitted here: n has 3 values and alpha 3, so both exponents
-    # are free; too few points are left to fit the alpha exponent's bend as well, held at zero
+    # the model the haff study quotes is the one fitted here: n has 3 values and alpha 3, so both exponents are free
     m = model_from_row(model)
-    assert m["fixed"] == "c_curvature" and m["c_curvature"] == 0.0 and m["replicates"] == 6
+    assert m["fixed"] == "none" and m["replicates"] == 6
     np.testing.assert_allclose(t["se_quoted"], model_sd_one(m, t["n"].values, t["alpha"].values)[0] / np.sqrt(t["seeds"]), rtol=1e-12)
     s = calibration.summarise(tables)
     text = calibration.render(s)

@@ -154,7 +154,7 @@ def point_scatter(replicates):
     return pd.DataFrame(rows)
 
 
-def calibration_ratios(points, model, **shape):
+def calibration_ratios(points, model, *, n_exponent=None, c_exponent=None):
     """The quoted se against the replicate scatter at each point; a new DataFrame.
 
     ``points`` from :func:`point_scatter`, ``model`` the variance model the
@@ -163,8 +163,8 @@ def calibration_ratios(points, model, **shape):
     ``ratio`` = se_quoted/sd with ``ratio_se`` = ratio * sd_rel_se (the
     sampling error of the scatter only), ``z`` = (ratio - 1)/ratio_se,
     ``ratio_loo`` (the same with the model refitted without this point, by
-    :func:`granular_gas.analysis.errors.fit_scatter_model` with the model's
-    ``shape``, its keyword arguments: a prediction, not a fit; NaN where the rest cannot fix
+    :func:`granular_gas.analysis.errors.fit_scatter_model` with the given
+    fixed exponents: a prediction, not a fit; NaN where the rest cannot fix
     the model) and ``ratio_own_seeds`` = se_sample_mean/sd (each replicate's
     error from its own few seeds, for comparison).
     """
@@ -178,7 +178,7 @@ def calibration_ratios(points, model, **shape):
     loo = []
     for i in range(len(out)):
         rest = out.drop(index=i)
-        m = fit_scatter_model(rest, **shape) if len(rest) else None
+        m = fit_scatter_model(rest, n_exponent=n_exponent, c_exponent=c_exponent) if len(rest) else None
         if m is None or m["rank_deficient"]:
             loo.append(math.nan)
             continue

@@ -24,9 +24,7 @@ All points share three parameters, so the pooled error has the precision of
 all the seeds of the ensemble instead of 2 degrees of freedom.  The error of
 a point is then ``sqrt(var_1(n, alpha) / S)``, independent of the noise of
 that point's own seeds, and ``chi2_per_dof`` of the log-variance fit says
-whether the model fits (about 1 if it does).  Where the points span enough
-alpha, the exponent may bend: ``ln var_1 = ln A + p c + r c^2 - q ln n`` with
-c = ln(1 - alpha^2) (``c_curvature`` r; 0 unless fitted).
+whether the model fits (about 1 if it does).
 
 Where the errors are quoted, the model is the calibration scene's
 (:func:`fit_scatter_model`): the same form fitted to the scatter of 2 gamma
@@ -148,7 +146,7 @@ def fit_variance_model(table, n_exponent=None, c_exponent=None):
     return model
 
 
-def fit_scatter_model(points, n_exponent=None, c_exponent=None, c_curvature=0.0):
+def fit_scatter_model(points, n_exponent=None, c_exponent=None):
     """The variance model from the scatter of replicate estimates; a dict as :func:`fit_variance_model`'s.
 
     ``points``: one row per (n, alpha) with columns n, alpha, seeds (S, the
@@ -160,8 +158,7 @@ def fit_scatter_model(points, n_exponent=None, c_exponent=None, c_curvature=0.0)
     those seeds, so this *effective* single-seed variance includes the
     window's own noise); the model var_1 = A (1 - alpha^2)^p n^-q is fitted
     to ln(S sd^2), less the small bias of the log of a sample variance with
-    R - 1 degrees of freedom, weighted by ``ln_var_se``; ``c_curvature=None``
-    fits the bend r of ``ln var_1 = ln A + p c + r c^2 - q ln n`` too.
+    R - 1 degrees of freedom, weighted by ``ln_var_se``.
     """
     t = points[np.isfinite(points["sd"]) & (points["sd"] > 0) & np.isfinite(points["ln_var_se"])]
     if len(t) == 0:
@@ -170,37 +167,38 @@ def fit_scatter_model(points, n_exponent=None, c_exponent=None, c_curvature=0.0)
     dof = t["replicates"].values - 1.0
     y = np.log(t["seeds"].values * t["sd"].values ** 2) - np.array([log_variance_bias(d) for d in dof])
     model = _fit_log_variance(y, t["ln_var_se"].values.astype(float), 1.0 - alpha * alpha, t["n"].values,
-                              n_exponent, c_exponent, c_curvature)
+                              n_exponent, c_exponent)
     model.update(points=int(len(t)), seed_dof=int(dof.sum()), source="replicate scatter at the calibration points",
-                 description="effective var of one seed's slope = exp(ln_A + c_exponent c + c_curvature c^2) n^-n_exponent, c = ln(1 - alpha^2)")
+                 description="effective var of one seed's slope = exp(ln_A) (1 - alpha^2)^c_exponent n^-n_exponent")
     return model
 
 
-def _fit_log_variance(y, se, one_minus_alpha2, n, n_exponent, c_exponent, c_curvature=0.0):
-    """Weighted least squares of ln var = ln_A + p c + r c^2 - q ln n, c = ln(1 - alpha^2);
-    each of p, r, q fixed where given (a number), fitted where None."""
+def _fit_log_variance(y, se, one_minus_alpha2, n, n_exponent, c_exponent):
+    """Weighted least squares of ln var = ln_A + p ln(1 - alpha^2) - q ln n; p or q fixed where given."""
     lc = np.log(np.asarray(one_minus_alpha2, float))
     ln_n = np.log(np.asarray(n, float))
-    regressors = {"c_exponent": (lc, c_exponent), "c_curvature": (lc * lc, c_curvature), "n_exponent": (-ln_n, n_exponent)}
     cols, fixed = [np.ones_like(y)], np.zeros_like(y)
     names = ["ln_A"]
-    values = {"ln_A": math.nan}
-    for name, (x, value) in regressors.items():
-        if value is None:
-            cols.append(x)
-            names.append(name)
-        else:
-            fixed += float(value) * x
-            values[name] = value
+    if c_exponent is None:
+        cols.append(lc)
+        names.append("c_exponent")
+    else:
+        fixed += float(c_exponent) * lc
+    if n_exponent is None:
+        cols.append(-ln_n)
+        names.append("n_exponent")
+    else:
+        fixed -= float(n_exponent) * ln_n
     X = np.column_stack(cols)
     fit = wls(X, y - fixed, se)
-    full = {name: i for i, name in enumerate(COV_NAMES)}
-    cov = np.zeros((len(COV_NAMES), len(COV_NAMES)))
+    full = {"ln_A": 0, "c_exponent": 1, "n_exponent": 2}
+    cov = np.zeros((3, 3))
+    values = {"ln_A": math.nan, "c_exponent": c_exponent, "n_exponent": n_exponent}
     for a, name in enumerate(names):
         values[name] = float(fit["beta"][a])
         for b, other in enumerate(names):
             cov[full[name], full[other]] = fit["cov"][a, b]
-    model = {k: float(values[k]) for k in COV_NAMES}
+    model = {k: float(v) for k, v in values.items()}
     for name in full:
         model[name + "_se"] = float(math.sqrt(cov[full[name], full[name]]))
     model.update(cov=cov.tolist(), chi2_per_dof=fit["chi2_per_dof"], dof=fit["dof"],
@@ -208,7 +206,7 @@ def _fit_log_variance(y, se, one_minus_alpha2, n, n_exponent, c_exponent, c_curv
     return model
 
 
-COV_NAMES = ("ln_A", "c_exponent", "c_curvature", "n_exponent")
+COV_NAMES = ("ln_A", "c_exponent", "n_exponent")
 
 
 def model_row(model):
@@ -228,7 +226,7 @@ def model_from_row(row):
             raise ValueError(f"a variance model is one table row; got {len(row)}")
         row = row.iloc[0]
     model = {k: row[k] for k in row.keys() if not str(k).startswith("cov_")}
-    for k in COV_NAMES:
+    for k in ("ln_A", "c_exponent", "n_exponent"):
         model[k] = float(model[k])
     model["cov"] = [[float(row[f"cov_{a}__{b}"]) for b in COV_NAMES] for a in COV_NAMES]
     return model
@@ -240,9 +238,9 @@ def model_sd_one(model, n, alpha):
     n = np.asarray(n, float)
     alpha = np.asarray(alpha, float)
     lc = np.log(1.0 - alpha * alpha)
-    ln_var = model["ln_A"] + model["c_exponent"] * lc + model["c_curvature"] * lc * lc - model["n_exponent"] * np.log(n)
+    ln_var = model["ln_A"] + model["c_exponent"] * lc - model["n_exponent"] * np.log(n)
     cov = np.asarray(model["cov"])
-    g = np.stack([np.ones_like(lc), lc, lc * lc, -np.log(n)], axis=-1)
+    g = np.stack([np.ones_like(lc), lc, -np.log(n)], axis=-1)
     var_ln = np.einsum("...i,ij,...j->...", g, cov, g)
     return np.exp(0.5 * ln_var), 0.5 * np.sqrt(var_ln)
 

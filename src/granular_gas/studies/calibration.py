@@ -29,14 +29,11 @@ from ..analysis.errors import fit_scatter_model, model_row, point_fit
 from ..simulation import simulate
 from ..workflow import run_parameters, seeds_for
 from .haff import FIXED_C_EXPONENT, FIXED_N_EXPONENT, FREE_EXPONENT_VALUES
-from .tables import variance_formula
 
 log = logging.getLogger("granular_gas")
 
 # the range a calibrated point's ratio quoted se / replicate scatter must lie in
 ACCEPTED = (0.9, 1.1)
-# the alpha exponent's bend is fitted only with this many degrees of freedom left after it
-CURVATURE_DOF = 3
 # the ensemble keys that do not change a point's runs (leaving them out of the
 # rule's params: adding an alpha to the ensemble reruns no calibration)
 POINT_INDEPENDENT = ("n", "alpha", "description")
@@ -142,32 +139,26 @@ def compute(data, ensemble, runs, points, replicates, haff_times, depth, collaps
         collapsed_seeds=("collapsed_seeds", "sum")).reset_index()
     pts = pts.merge(extra, on=["n", "alpha"])
     pts["collisions_max"] = [per[(int(a), float(b))] for a, b in zip(pts["n"], pts["alpha"])]
-    shape = model_shape(pts)
-    model = fit_scatter_model(pts, **shape)
-    model["fixed"] = ", ".join(k for k, v in shape.items() if v is not None) or "none"
+    fixed = fixed_exponents(pts)
+    model = fit_scatter_model(pts, **fixed)
+    model["fixed"] = ", ".join(k for k in fixed) or "none"
     model["replicates"] = int(replicates)
     model["ensemble"] = ensemble
     model["n_min"], model["n_max"] = int(pts["n"].min()), int(pts["n"].max())
     model["alpha_min"], model["alpha_max"] = float(pts["alpha"].min()), float(pts["alpha"].max())
-    table = calibration_ratios(pts, model, **shape)
+    table = calibration_ratios(pts, model, **fixed)
     table["accepted"] = (table["ratio"] >= ACCEPTED[0]) & (table["ratio"] <= ACCEPTED[1])
     return {"calibration": table, "numbers": reps, "model": pd.DataFrame([model_row(model)])}
 
 
-def model_shape(points):
-    """What of the variance model the calibration points can fit: ``{"c_exponent", "c_curvature",
-    "n_exponent"}`` each None (fitted) or its fixed value.  An exponent is fitted over at
-    least FREE_EXPONENT_VALUES distinct values; the bend of the alpha exponent as well
-    where at least CURVATURE_DOF degrees of freedom remain after it."""
-    shape = {"c_exponent": None, "c_curvature": None, "n_exponent": None}
+def fixed_exponents(points):
+    """The exponents the calibration points cannot fit (fewer than FREE_EXPONENT_VALUES distinct values), fixed."""
+    fixed = {}
     if points["alpha"].nunique() < FREE_EXPONENT_VALUES:
-        shape["c_exponent"] = FIXED_C_EXPONENT
+        fixed["c_exponent"] = FIXED_C_EXPONENT
     if points["n"].nunique() < FREE_EXPONENT_VALUES:
-        shape["n_exponent"] = FIXED_N_EXPONENT
-    free = sum(v is None for v in shape.values()) + 1  # ln_A
-    if shape["c_exponent"] is not None or len(points) - free < CURVATURE_DOF:
-        shape["c_curvature"] = 0.0
-    return shape
+        fixed["n_exponent"] = FIXED_N_EXPONENT
+    return fixed
 
 
 def summarise(tables):
@@ -182,7 +173,8 @@ def summarise(tables):
                     "ratio_own_seeds": float(r.ratio_own_seeds), "sd_rel_se": float(r.sd_rel_se),
                     "cut_by_run_end": int(r.windows_cut_by_run_end)} for r in t.itertuples()],
         "in_range": int(t["accepted"].astype(bool).sum()),
-        "model": {**{f"{k}{e}": float(m[f"{k}{e}"]) for k in ("c_exponent", "c_curvature", "n_exponent") for e in ("", "_se")},
+        "model": {"c_exponent": float(m["c_exponent"]), "c_exponent_se": float(m["c_exponent_se"]),
+                  "n_exponent": float(m["n_exponent"]), "n_exponent_se": float(m["n_exponent_se"]),
                   "chi2_per_dof": float(m["chi2_per_dof"]), "dof": int(m["dof"]), "fixed": str(m["fixed"])},
     }
 
@@ -200,6 +192,10 @@ def render(s):
     rows = ["| point | quoted se / scatter | ± | leave-one-out | own seeds' se / scatter |", "|---|---:|---:|---:|---:|"]
     rows += [f"| {_point(p)} | {p['ratio']:.3f} | {p['ratio_se']:.3f} | {_num(p['ratio_loo'])} | {p['ratio_own_seeds']:.3f} |"
              for p in s["points"]]
+    exps = []
+    for key, label in (("c_exponent", "(1 − α²)^"), ("n_exponent", "n^−")):
+        fixed = key in m["fixed"]
+        exps.append(f"{label}{m[key]:.2f}" + (" (fixed)" if fixed else f" ± {m[key + '_se']:.2f}"))
     lo, hi = s["accepted"]
     cut = sum(p["cut_by_run_end"] for p in s["points"])
     worst = max(p["sd_rel_se"] for p in s["points"])
@@ -209,7 +205,7 @@ def render(s):
         f"Error calibration (`tables/error_calibration.csv`): at {len(s['points'])} points of the `{s['ensemble']}` ensemble,",
         f"its own estimator (seed count, record grid, fit window) on {s['replicates']} independent replicates each "
         f"(seeds no published run uses); the scatter of 2γ over them is known to ± {100 * worst:.1f}% or better.",
-        f"The variance model the quoted errors use is fitted to that scatter: var(2γ of one seed) ∝ {variance_formula(m)} {fit}.",
+        f"The variance model the quoted errors use is fitted to that scatter: var(2γ of one seed) ∝ {exps[0]} {exps[1]} {fit}.",
         f"{s['in_range']} of {len(s['points'])} points have quoted se / scatter in {lo:g}–{hi:g} (leave-one-out: the model "
         "fitted to the other points only)"])
     if cut:

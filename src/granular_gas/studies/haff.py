@@ -12,7 +12,7 @@ import pandas as pd
 from ..analysis.errors import fit_variance_model, model_from_row, model_sd_one, point_table, with_model_errors
 from ..analysis.kfits import k_alpha_fit, k_growth, k_origin, k_small_n, k_vs_largest
 from ..output import open_run
-from .tables import md_table, variance_formula
+from .tables import md_table
 
 # Exponents of the variance model, var of one seed's slope ~ (1 - alpha^2)^p n^-q,
 # fixed where an ensemble cannot fit them well: p = 3.16 +- 0.06, q = 1.02 +- 0.04
@@ -161,10 +161,10 @@ def summarise(tables):
 
 
 def _variance_model(vm):
-    out = {**{f"{k}{e}": float(vm[f"{k}{e}"]) for k in ("c_exponent", "c_curvature", "n_exponent") for e in ("", "_se")},
-           "chi2_per_dof": float(vm["chi2_per_dof"]), "fixed": str(vm["fixed"]), "calibrated": bool(vm["calibrated"])}
+    out = {"c_exponent": float(vm["c_exponent"]), "n_exponent": float(vm["n_exponent"]), "chi2_per_dof": float(vm["chi2_per_dof"]),
+           "fixed": str(vm["fixed"]), "calibrated": bool(vm["calibrated"])}
     if out["calibrated"]:
-        out.update(
+        out.update(c_exponent_se=float(vm["c_exponent_se"]), n_exponent_se=float(vm["n_exponent_se"]),
                    points=int(vm["points"]), replicates=int(vm["replicates"]), n_range=[int(vm["n_min"]), int(vm["n_max"])],
                    alpha_range=[float(vm["alpha_min"]), float(vm["alpha_max"])],
                    own_c_exponent=float(vm["own_c_exponent"]), own_n_exponent=float(vm["own_n_exponent"]),
@@ -241,7 +241,9 @@ def render(s):
     a0, a1 = s["alpha_range"]
     if vm["calibrated"]:
         (n0, n1), (c0, c1) = vm["n_range"], vm["alpha_range"]
-        errors = [f"Errors: one variance model, var(2γ of one seed) ∝ {variance_formula(vm)}",
+        exps = " ".join(f"{label}{vm[key]:.2f}" + (" (fixed)" if key in vm["fixed"] else f" ± {vm[key + '_se']:.2f}")
+                        for key, label in (("c_exponent", "(1 − α²)^"), ("n_exponent", "n^−")))
+        errors = [f"Errors: one variance model, var(2γ of one seed) ∝ {exps},",
                   f"fitted to the scatter of 2γ over {vm['replicates']} independent replicates at each of {vm['points']} points of the "
                   f"`{vm['ensemble']}` ensemble (n = {n0:,} … {n1:,}, α = {c0:g} … {c1:g}; the calibration scene, χ²/dof {vm['chi2_per_dof']:.2g}).",
                   f"This ensemble's own few seeds per point would give (1 − α²)^{vm['own_c_exponent']:.2f} n^−{vm['own_n_exponent']:.2f} "

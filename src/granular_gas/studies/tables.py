@@ -46,17 +46,3 @@ def _plain(value):
     if hasattr(value, "item"):
         return value.item()
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
-
-
-def variance_formula(model):
-    """The variance model ``var(2γ of one seed) ∝ ...`` as text, from a summary's model dict
-    (``c_exponent``, ``c_curvature``, ``n_exponent``, their ``*_se``, and ``fixed``: the names held fixed)."""
-    def term(key, digits=2):
-        value = f"{model[key]:.{digits}f}"
-        return value + (" (fixed)" if key in model["fixed"] else f" ± {model[key + '_se']:.{digits}f}")
-
-    if "c_curvature" in model["fixed"] and model["c_curvature"] == 0.0:
-        alpha = f"(1 − α²)^{term('c_exponent')}"
-    else:  # the exponent bends with alpha: (1 - alpha^2)^(p + r ln(1 - alpha^2))
-        alpha = f"(1 − α²)^(p + r ln(1 − α²)), p = {term('c_exponent')}, r = {term('c_curvature', 3)},"
-    return f"{alpha} n^−{term('n_exponent')}"
