@@ -195,12 +195,14 @@ calibration:
   # window) at published points spread over n and alpha, on independent
   # replicates (seed stream calibration/<ensemble>, shared with no run): the
   # scatter of 2 gamma over them is what each quoted se must be (relative
-  # error of each ratio ~ 1/sqrt(2(R - 1)): under 5 % from R = 202).  The variance
+  # error of each ratio ~ 1/sqrt(2(R - 1)): R is chosen so that a point whose
+  # true ratio is 1 seldom falls outside the accepted range by chance, a
+  # three-sigma margin; at two sigma one of nine points often did).  The variance
   # model is fitted to that scatter and the haff study quotes its errors from
   # it.  The costly points (n = 10^5 at alpha = 0.98, n = 10^6) are added by
   # workflow/presets/checks.yaml.
   ensemble: haff                   # the published ensemble (haff_fit.ensemble) whose points are replicated
-  replicates: 220
+  replicates: 440
   haff_times: 1.5                  # the replicate runs end here, past the fit window (the first e-fold: 1/k Haff times)
   points: [[1000, 0.6], [1000, 0.9], [1000, 0.98], [3000, 0.8], [10000, 0.6], [10000, 0.9], [10000, 0.98], [100000, 0.6], [100000, 0.9]]
 
