@@ -166,12 +166,22 @@ def test_paper_figures_at_the_default_size_have_clean_layouts(tmp_path):
 
 
 def test_figure_4_separates_the_n_series(tmp_path):
-    """One series per n must be told apart: their points may not sit on one another."""
+    """One series per n must be told apart: their points may not sit on one another;
+    the top panel (2 gamma against alpha^2, slope -k) draws every point at its true alpha^2,
+    since a sideways offset there moves a point across the lines of k."""
     tables = haff_tables()
     figs = dict(build("haff", tables, tmp_path))
     fig = figs["fig4"]
     fig.canvas.draw()
-    for ax in fig.axes:
+    top = fig.axes[0]
+    true = np.unique(tables["fits"]["alpha"].values ** 2)
+    marked = [ln for ln in top.lines if ln.get_marker() not in ("None", None, "")]
+    assert len(marked) == tables["fits"]["n"].nunique()
+    for ln in marked:
+        assert np.allclose(np.sort(ln.get_xdata()), true, rtol=0, atol=1e-12), "top panel: points off their alpha^2"
+    sizes = [ln.get_markersize() for ln in marked]
+    assert len(set(sizes)) == len(sizes), "top panel: the n series at one alpha^2 need rings of distinct sizes"
+    for ax in fig.axes[1:]:
         centres = [np.round(c.get_offsets() if hasattr(c, "get_offsets") else c.get_xydata(), 9)
                    for c in ax.lines if c.get_marker() not in ("None", None, "") and c.get_linestyle() in ("None", "none")]
         if len(centres) < 2:

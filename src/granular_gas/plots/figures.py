@@ -64,8 +64,16 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
             keep = tau > 0  # log axis
             tau, y, sd, count = tau[keep], y[keep], sd[keep], count[keep]
             x = tau
-        ax.plot(x, y, color=col, lw=1.3, label=_alpha_label(a), zorder=2)
-        ax.fill_between(x, y - sd, y + sd, color=col, alpha=0.3, lw=0, zorder=1)
+        # the mean over every seed solid; where runs have stopped the mean is over those left
+        # (it steps where one stops): dashed and faint, the band fainter
+        full = count >= seeds
+        ax.plot(x, np.where(full, y, np.nan), color=col, lw=1.3, label=_alpha_label(a), zorder=2)
+        ax.fill_between(x, y - sd, y + sd, where=full, color=col, alpha=0.3, lw=0, zorder=1)
+        if (~full).any():
+            fewer = True
+            part = ~full | np.r_[~full[1:], False]  # joined to the full part
+            ax.plot(x, np.where(part, y, np.nan), color=col, lw=1.0, ls="--", alpha=0.6, zorder=2)
+            ax.fill_between(x, y - sd, y + sd, where=part & (count >= 2), color=col, alpha=0.1, lw=0, zorder=1)
         o = onsets[(onsets["alpha"] == a) & (onsets["n"] == n)]["collapse_tau"].values
         if o.size:
             xo = o / haff_time if log else o
@@ -73,10 +81,8 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
         if spread is not None:
             # an sd needs two seeds: none is drawn where one is left (it would read as 0 %)
             rel = np.where((y > 0) & (count >= 2), sd / np.where(y > 0, y, 1.0), np.nan)
-            full = count >= seeds
             spread.plot(x, np.where(full, 100 * rel, np.nan), color=col, lw=1.1)
             if (~full & (count >= 2)).any():
-                fewer = True
                 part = ~full | np.r_[~full[1:], False]  # joined to the full part
                 spread.plot(x, np.where(part, 100 * rel, np.nan), color=col, lw=1.0, ls="--")
         if log and fits is not None:
@@ -87,6 +93,9 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
     handles, _ = ax.get_legend_handles_labels()
     if len(onsets[onsets["n"] == n]):
         handles.append(Line2D([], [], ls="none", marker="x", color="0.3", ms=5, mew=1.2, label="collapse onset (a run)"))
+    if fewer:
+        handles.append(Line2D([], [], color="0.3", lw=1.0, ls="--", alpha=0.6,
+                              label="dashed: some seeds stopped,\nmean over those left" + ("" if log else "\n(lower panel: none\ndrawn below 2)")))
     if log:
         lo = float(curves["ln_T_rel_mean"].min())
         ax.set_ylim(max(lo * 1.05, -12), 0.3)
@@ -115,8 +124,6 @@ def temperature(curves, onsets, fits, outputs, log=False, style=None):
         spread.set_ylabel("sd / mean (%)")
         spread.set_ylim(0, None)
         spread.set_xlabel("τ = 2N/n (collisions per grain)")
-        if fewer:
-            handles.append(Line2D([], [], color="0.3", lw=1.0, ls="--", label="lower panel, dashed:\nsome seeds stopped\n(none drawn below 2)"))
         positive = curves["tau"][curves["tau"] > 0]
         ax.set_xlim(float(positive.min()), float(curves["tau"].max()))
     _outside_legend(ax, handles)
@@ -138,13 +145,19 @@ def _band_patch(colour, label):
 def haff_fit(fits, ktab, outputs, style=None):
     """Figure 4: 2 gamma against alpha^2, one series per n, with the paper's k.
 
-    The series of all n lie on one another at this scale (2 gamma depends on
-    n by less than a per cent), so a lower panel shows 2 gamma / (1 - alpha^2)
-    (each point's own k) with its error bar; the series are offset sideways
-    by a fraction of the alpha^2 spacing so that each n is seen.  The paper's
-    single k per n (a slope through the origin) differs between the n by
-    less than a line width here, so the top panel draws the lowest and the
-    highest of them as a band, not one line per n (figure 5 has each).
+    The top panel draws every point at its own alpha^2: along a line of
+    slope -k a sideways offset would move a point across the lines by as
+    much as k differs between alpha, so the n
+    series are told apart by ring size instead (hollow, the largest n
+    smallest).  The series of all n lie on one another at this scale (2 gamma
+    depends on n by less than a per cent), so a lower panel shows
+    2 gamma / (1 - alpha^2) (each point's own k) with its error bar, where
+    there is no slope and the series are offset sideways by a fraction of
+    the alpha^2 spacing so that each n is seen.  The paper's single k per n
+    (a slope through the origin) differs between the n by less than a line
+    width here, so the top panel draws the lowest and the highest of them as
+    a band, not one line per n (figure 5 has each); the uniform start's
+    k = 0.9 would lie on that band, so it is drawn in the lower panel only.
     """
     from matplotlib.lines import Line2D
 
@@ -162,16 +175,16 @@ def haff_fit(fits, ktab, outputs, style=None):
         dx = (i - (len(ns) - 1) / 2) * width / max(len(ns) - 1, 1)
         x = g["alpha"].values ** 2 + dx
         c = 1 - g["alpha"].values ** 2
-        ax.plot(x, g["two_gamma"], "o", ms=3.2, color=col, zorder=3)
+        ring = 2.5 + 1.5 * (len(ns) - 1 - i)  # hollow rings, nested: each n seen at the true alpha^2
+        ax.plot(g["alpha"].values ** 2, g["two_gamma"], "o", ms=ring, mfc="none", mew=0.9, color=col, zorder=3)
         low.errorbar(x, g["two_gamma"] / c, yerr=g["two_gamma_se"] / c, fmt="o", ms=2.6, color=col, capsize=1.8, elinewidth=0.9, mew=0.9)
-        handles.append(Line2D([], [], ls="none", marker="o", ms=3.2, color=col, label=f"n = {n:,}"))
+        handles.append(Line2D([], [], ls="none", marker="o", ms=ring, mfc="none", mew=0.9, color=col, label=f"n = {n:,}"))
     k_lo, k_hi = float(ktab["k"].min()), float(ktab["k"].max())
     ax.fill_between(a2, k_lo * (1 - a2), k_hi * (1 - a2), color="0.55", alpha=0.6, lw=0.8, zorder=2)
     handles.append(_band_patch("0.55", f"the paper's k, one per n\n(slope through the origin):\n{k_lo:.4f} … {k_hi:.4f} (figure 5)"))
     ax.plot(a2, K_GAUSSIAN * (1 - a2), "k--", lw=1)
-    ax.plot(a2, K_UNIFORM * (1 - a2), "k:", lw=1)
     handles.append(Line2D([], [], color="k", ls="--", lw=1, label=f"Haff, k = {K_GAUSSIAN:g}: 2γ = 1 − α²"))
-    handles.append(Line2D([], [], color="k", ls=":", lw=1, label=f"uniform start's initial\nrate: k = {K_UNIFORM:g}"))
+    handles.append(Line2D([], [], color="k", ls=":", lw=1, label=f"uniform start's initial\nrate: k = {K_UNIFORM:g}\n(lower panel)"))
     ax.set_ylabel("2γ  (fitted: ln T = ln T0 − 2γτ)")
     ax.set_xlim(max(0, lo - 0.05), 1.0)
     ax.set_ylim(0, 1.1 * float((fits["two_gamma"] + fits["two_gamma_se"]).max()))
@@ -185,13 +198,13 @@ def haff_fit(fits, ktab, outputs, style=None):
     low.axhline(K_UNIFORM, color="k", ls=":", lw=1)
     if top + pad >= K_GAUSSIAN:
         low.axhline(K_GAUSSIAN, color="k", ls="--", lw=1)
-        low.set_title("each point's own k", fontsize=8)
+        low.set_title("each point's own k")
     else:
-        low.set_title(f"each point's own k (Haff's k = {K_GAUSSIAN:g} lies above this panel)", fontsize=8)
+        low.set_title(f"each point's own k (Haff's k = {K_GAUSSIAN:g} lies above this panel)")
     low.set_ylabel("2γ / (1 − α²) ± se")
-    low.set_xlabel(f"α²  (series offset sideways by n, within ±{width / 2:.2g})")
+    low.set_xlabel(f"α²  (top: at α²; bottom: series offset sideways by n, within ±{width / 2:.2g})")
     d0, d1 = float(fits["depth_start"].iloc[0]), float(fits["depth_end"].iloc[0])
-    ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse", fontsize=8)
+    ax.set_title(f"Figure 4: Haff cooling rate; window: ln(T0/T) from {d0:g} to {d1:g}, before any collapse")
     _outside_legend(ax, handles)
     save(fig, outputs)
 

@@ -289,7 +289,9 @@ CAPTIONS = {
         'Figure 2 of the paper: T/T0 against tau (log tau axis, so that every alpha, cooling over about '
         '1/(1 - alpha^2) collisions per grain, gets the same width) for every alpha of ensemble '
         '``{figures[temperature][ensemble]}`` at n = {figures[temperature][n]} (L = n, walls). Lines: '
-        "mean over seeds; bands: one standard deviation between seeds; crosses: each run's collapse onset"
+        'mean over seeds, solid while every seed runs, dashed and faint where some have stopped (the '
+        'mean of those left, which steps where one stops); bands: one standard deviation between seeds '
+        "(fainter where some have stopped); crosses: each run's collapse onset"
         ' (no regularisation is used in this scene). Lower panel: the standard deviation between seeds as'
         ' a percentage of the mean, since the band is thinner than the line on the T axis: solid while '
         'every seed runs, dashed where some have stopped at a collapse (taken over those left), and not '
@@ -297,9 +299,13 @@ CAPTIONS = {
     ),
     "fig3": (
         'Figure 3 of the paper: ln(T/T0) against (1 - alpha^2) tau, the time in Haff times, same runs as '
-        "figure 2. On this axis Haff's law is one straight line for every alpha, ln(T/T0) = -k (1 - "
-        "alpha^2) tau: dotted, k = 1; dashed, k = 0.9, the uniform start's initial rate. Each curve "
-        'leaves it where its gas stops cooling homogeneously (crosses: collapse onsets); past an onset it '
+        "figure 2, lines and bands as there (solid: the mean over every seed; dashed and faint: over the "
+        "seeds left once some have stopped). On this axis Haff's law is one straight line for every "
+        "alpha, ln(T/T0) = -k (1 - alpha^2) tau: dotted, k = 1; dashed, k = 0.9, the uniform start's "
+        'initial rate. Every curve leaves the dashed line at the same Haff time, all alpha together: the '
+        'cooling slows as velocity correlations grow and the collision rate falls below the '
+        "molecular-chaos value (figure molecular_chaos). The crosses, later and sooner for smaller alpha, "
+        'are the collapse onsets of single runs; past an onset a curve '
         'flattens, since tau then counts the collisions inside the collapsing cluster while the rest of '
         'the gas, which holds T, hardly collides. Shaded: the '
         'objective fit window, the same cooling depth for every alpha ({haff_fit[depth]} e-folds of the '
@@ -307,14 +313,15 @@ CAPTIONS = {
         'slopes fitted there are the 2 gamma of figure 4 and of the table haff_fits.csv.'
     ),
     "fig4": (
-        'Figure 4 of the paper: the fitted cooling rate 2 gamma against alpha^2, one colour per n, points'
-        " only (their errors are too small to see at this scale). Grey band: the paper's single k per n, "
+        'Figure 4 of the paper: the fitted cooling rate 2 gamma against alpha^2, one colour per n, each '
+        'point at its own alpha^2 as a hollow ring, the larger n the smaller its ring (their errors are '
+        "too small to see at this scale). Grey band: the paper's single k per n, "
         'the slope 2 gamma = k (1 - alpha^2) through the origin with its own weights, from the lowest to '
         'the highest k over the n (the legend gives both; one line per n would lie on one another), for '
-        "comparison only (figure 5 has each n's k and k_alpha); dashed: Haff's k = 1; dotted: the "
-        'molecular-chaos value k = 0.9 for the uniform start. Lower panel: 2 gamma / (1 - alpha^2), each '
-        "point's own k, with its calibrated standard error, on the range of the points and k = 0.9 (its "
-        "title says when Haff's k = 1 lies above it), the n series offset sideways (within the range the "
+        "comparison only (figure 5 has each n's k and k_alpha); dashed: Haff's k = 1. Lower panel: "
+        '2 gamma / (1 - alpha^2), each '
+        "point's own k, with its calibrated standard error, on the range of the points and (dotted) the molecular-chaos value k = 0.9 for the "
+        "uniform start (its title says when Haff's k = 1 lies above it), the n series offset sideways (within the range the "
         'axis label states) so that each can be told apart.'
     ),
     "fig5": (
@@ -336,11 +343,11 @@ GALLERY = {
         'Fig. 2: T(τ) for several α',
     ),
     "fig3": (
-        "ln T against Haff times (1 − α²)τ, where Haff's law is one straight line for every α: each curve leaves it, sooner for smaller α; shaded: the objective fit window",
+        "ln T against Haff times (1 − α²)τ, where Haff's law is one straight line for every α: all curves leave it together as correlations grow, then flatten at collapse onsets (×, sooner for smaller α); shaded: the objective fit window; dashed: fewer seeds left",
         'Fig. 3: the same on a log scale',
     ),
     "fig4": (
-        "2γ against α², one colour per n from 10³ to 10⁶; grey band: the paper's slopes through the origin, lowest to highest over n (for comparison); below, 2γ/(1 − α²) ± se, the n series offset sideways",
+        "2γ against α² (each point at its α²), one colour per n from 10³ to 10⁶; grey band: the paper's slopes through the origin, lowest to highest over n (for comparison); below, 2γ/(1 − α²) ± se, the n series offset sideways",
         'Fig. 4: 2γ against α² per n (n up to ~3·10⁴)',
     ),
     "fig5": (

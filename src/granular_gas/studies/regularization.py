@@ -30,7 +30,15 @@ def load(inputs, variants):
 def compute(data, scenes, references):
     """``references``: {scene: [model, value]}, the scene's own setting, against which every variant is paired."""
     rows, curves, sizes, paired = [], [], [], []
+    # a scene's setting may have an ensemble of its own larger than its variants': its row and
+    # curve are taken over the seeds every variant of the scene has, so that no difference
+    # between variants is one of seeds (the paired rows below use every pair anyway)
+    common = {}
+    for scene, _, _, runs in data["variants"]:
+        seeds = {int(r.attrs["seed"]) for r in runs}
+        common[scene] = common.get(scene, seeds) & seeds
     for scene, model, value, runs in data["variants"]:
+        runs = [r for r in runs if int(r.attrs["seed"]) in common[scene]]
         spec = scenes[scene]
         row, sz = variant_row(model, value, runs, spec.get("gap_fraction", 0.1), spec.get("min_grains", 10), spec.get("kurtosis_tau", ()))
         rows.append({"scene": scene, **row})
