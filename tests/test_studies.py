@@ -534,6 +534,28 @@ def test_regularisation_variants_are_paired_seed_by_seed():
     assert "Δ ln T, equal τ" in text and "| t_c = 1e-06 | 3 | -0.050 ± 0.000 |" in text  # variant, pairs, difference
 
 
+def test_a_scene_setting_with_more_seeds_is_shown_over_its_variants_seeds():
+    """The reference's own ensemble may be larger: its row and curve use the seeds its variants have,
+    so that no difference between variants is one of seeds; the paired rows are unchanged."""
+    from granular_gas.studies import regularization
+
+    tau = np.linspace(0, 10, 11)
+
+    def runs(seeds):
+        # ln T falls faster for a larger seed: the extra seeds 13-15 would pull the mean down
+        return [run(s, n=100, tau=tau, ln_T=-(1.0 + 0.3 * (s - 11)) * tau / 10, t=np.maximum(tau, 1e-300),
+                    regularization="tc", t_c=1e-8) for s in seeds]
+
+    data = {"variants": [("cluster", "tc", 1e-8, runs(range(10, 16))), ("cluster", "tc", 1e-6, runs((10, 11, 12)))]}
+    tables = regularization.compute(data, scenes={"cluster": {}}, references={"cluster": ["tc", 1e-8]})
+    c = tables["convergence"].set_index("parameter")
+    assert c.loc[1e-8, "seeds"] == 3 and c.loc[1e-8, "final_ln_T_rel"] == pytest.approx(-1.0)  # seeds 10-12: -(0.7+1+1.3)/3
+    curves = tables["curves"]
+    ref, var = (curves[curves["parameter"] == v]["ln_T_rel"].values for v in (1e-8, 1e-6))
+    assert np.allclose(ref, var)
+    assert tables["paired"].iloc[0]["pairs"] == 3
+
+
 def test_a_variant_whose_run_collapsed_before_its_snapshot_leaves_that_seed_out():
     from granular_gas.analysis.convergence import variant_row
 

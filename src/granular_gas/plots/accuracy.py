@@ -133,21 +133,7 @@ def regularization(table, curves, sizes, outputs):
             ax.set_ylabel("fraction of clusters ≥ size")
             ax.set_title(f"{scene}: cluster sizes at the end (colours as ln T)")
         else:
-            kcols = [c for c in t.columns if c.startswith("kurtosis_tau") and not c.endswith("_se")]
-            kc_colours = colours(len(kcols), "tab10") if kcols else []
-            for model, mk in (("tc", "o-"), ("cutoff", "s--")):
-                s = t[t["model"] == model].sort_values("parameter")
-                for kc, colour in zip(kcols, kc_colours):
-                    # the cutoff's markers hollow and larger: where both models agree both stay visible
-                    ax.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=6.5 if model == "cutoff" else 4, capsize=2,
-                                color=colour, mfc="none" if model == "cutoff" else colour, mew=1.1,
-                                label=f"{model}: {kc.replace('kurtosis_tau', 'kurtosis at τ = ')}")
-            ax.axhline(3, color="k", lw=0.6, ls=":", label="Gaussian: 3")
-            ax.set_xscale("log")
-            ax.set_xlabel("t_c (TC) or δ (cutoff)")
-            ax.set_ylabel("<c⁴>/<c²>²")
-            ax.set_title(f"{scene}: velocity distribution")
-            _below(ax, ncol=2)
+            _kurtosis(fig, ax, t, scene)
         ax = axes[i, 2]
         ax2 = ax.twinx()
         handles = []
@@ -160,11 +146,15 @@ def regularization(table, curves, sizes, outputs):
             ax2.semilogx(s["parameter"], 100 * s["regularized_fraction"], mk[0] + ":", color=colour, alpha=0.45, ms=3)
             bad = s[s["reached_tau_end"] < s["seeds"]]
             if len(bad):
-                # at the foot of the axes, whatever its limits: the value is missing, not small
+                # at the foot of the axes, whatever its limits, under the point whose mean is over fewer seeds
                 ax.plot(bad["parameter"], np.full(len(bad), 0.04), "x", color="tab:red", ms=7, mew=1.6, clip_on=False,
                         transform=ax.get_xaxis_transform(), zorder=5)
-        if (t["reached_tau_end"] < t["seeds"]).any():
-            handles.append(Line2D([], [], ls="none", marker="x", color="tab:red", ms=7, mew=1.6, label="some seeds collapsed (value missing)"))
+        for _, r in t[t["reached_tau_end"] < t["seeds"]].sort_values(["model", "parameter"]).iterrows():
+            left, seeds = int(r["reached_tau_end"]), int(r["seeds"])
+            why = "collapsed" if int(r["collapsed"]) >= seeds - left else "stopped early"
+            handles.append(Line2D([], [], ls="none", marker="x", color="tab:red", ms=7, mew=1.6,
+                                  label=f"{'t_c' if r['model'] == 'tc' else 'δ'} = {r['parameter']:g}: {seeds - left} of {seeds} seeds {why},\n"
+                                        f"the point is the mean of the {left} left"))
         for model, mk, colour in (("tc", "o", "tab:blue"), ("cutoff", "s", "tab:orange")):
             handles.append(Line2D([], [], ls=":", marker=mk, color=colour, alpha=0.45, ms=3, label=f"{model}: % collisions made elastic (right axis)"))
         ax.set_xscale("log")
@@ -174,3 +164,42 @@ def regularization(table, curves, sizes, outputs):
         ax.set_title(f"{scene}: end state")
         _below(ax, handles)
     save(fig, outputs)
+
+
+def _kurtosis(fig, ax, t, scene):
+    """The kurtosis of the velocity distribution against t_c or delta, one panel per tau
+    (stacked in the place of ``ax``): the tau differ by more than the variants do."""
+    kcols = [c for c in t.columns if c.startswith("kurtosis_tau") and not c.endswith("_se")]
+    spec = ax.get_subplotspec()
+    ax.remove()
+    grid = spec.subgridspec(max(len(kcols), 1), 1)
+    panels = [fig.add_subplot(grid[j]) for j in range(len(kcols))]
+    for j, (kc, panel) in enumerate(zip(kcols, panels)):
+        lo, hi = np.inf, -np.inf
+        for model, mk, colour in (("tc", "o-", "tab:blue"), ("cutoff", "s--", "tab:orange")):
+            s = t[t["model"] == model].sort_values("parameter")
+            # the cutoff's markers hollow and larger: where both models agree both stay visible
+            panel.errorbar(s["parameter"], s[kc], yerr=s[kc + "_se"], fmt=mk, ms=6.5 if model == "cutoff" else 4, capsize=2,
+                           color=colour, mfc="none" if model == "cutoff" else colour, mew=1.1, label=f"{model} ± se")
+            if len(s):
+                lo, hi = min(lo, float((s[kc] - s[kc + "_se"]).min())), max(hi, float((s[kc] + s[kc + "_se"]).max()))
+        tau = kc[len("kurtosis_tau"):]
+        if np.isfinite(lo) and lo - (hi - lo) <= 3 <= hi + (hi - lo):
+            panel.axhline(3, color="k", lw=0.6, ls=":", label="Gaussian: 3")
+            lo, hi = min(lo, 3.0), max(hi, 3.0)
+            pad = 0.08 * (hi - lo)
+            panel.set_ylim(lo - pad, hi + pad)  # the line off the frame
+            title = f"kurtosis at τ = {tau}"
+        else:
+            title = f"kurtosis at τ = {tau} (Gaussian's 3 off the panel)"
+        panel.set_title(title, fontsize=8, pad=2)
+        panel.set_xscale("log")
+        panel.set_ylabel("<c⁴>/<c²>²")
+        if j < len(kcols) - 1:
+            panel.tick_params(labelbottom=False)
+        else:
+            panel.set_xlabel("t_c (TC) or δ (cutoff)")
+    if panels:
+        panels[0].set_title(f"{scene}: velocity distribution\n{panels[0].get_title()}", fontsize=8, pad=2)
+        handles = {h.get_label(): h for p in panels for h in p.get_legend_handles_labels()[0]}
+        _below(panels[-1], list(handles.values()), ncol=3, bbox_to_anchor=(0.5, -0.45))

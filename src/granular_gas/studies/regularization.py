@@ -128,14 +128,19 @@ def render(s):
 CAPTIONS = {
     "regularization_convergence": (
         'The figure-6 (cluster, top row) and figure-7 (velocity, bottom row) scenes rerun for several t_c'
-        ' (TC model, solid) and delta (velocity cutoff, dashed). Left: ln(T/T0) against tau, mean over '
-        'seeds, each later line thinner so that curves that coincide show as nested stripes. Middle, top:'
-        ' the fraction of clusters at least a given size at the end (colours and widths as in the ln T '
-        'panel); middle, bottom: the kurtosis of the velocity distribution at two tau against t_c or '
-        "delta (dotted: the Gaussian's 3). Right: the final ln(T/T0) with its standard error over seeds "
-        "against t_c or delta, and (faint, in each model's colour, right axis) the percentage of "
-        'collisions made elastic. A red cross at the foot of a right panel, where present, marks a value '
-        'missing because some seeds collapsed.'
+        ' (TC model, solid) and delta (velocity cutoff, dashed), every variant over the same seeds (the '
+        "scene's own setting, whose ensemble may be larger, over the seeds its variants have). Left: "
+        'ln(T/T0) against tau, mean over seeds, each later line thinner so that curves that coincide show '
+        'as nested stripes. Middle, top: the fraction of clusters at least a given size at the end '
+        '(colours and widths as in the ln T panel); middle, bottom: the kurtosis of the velocity '
+        'distribution against t_c or delta, mean ± standard error over seeds, one panel per tau '
+        "(dotted: the Gaussian's 3, where it is near the points). Where ln T (left) has gone flat before "
+        "the last of these tau, the seeds' clocks have stalled (tau counts collisions inside clusters "
+        'while the gas hardly cools) and the kurtosis there is that of the stalled state. Right: the final ln(T/T0) with its standard error over seeds against t_c or '
+        "delta, and (faint, in each model's colour, right axis) the percentage of collisions made "
+        'elastic. A red cross at the foot of a right panel marks a variant some of whose seeds stopped '
+        'before the end (the legend says how many): its point is the mean of the seeds left. The paired '
+        'differences, seed by seed against the scene\'s own setting, are in regularization_paired.csv.'
     ),
 }
 
