@@ -114,3 +114,26 @@ def test_velocity_cutoff_prevents_the_three_grain_collapse():
     assert ds.attrs["status"] == "t_end"
     assert ds.attrs["collapse_detected"] == 0
     assert ds.attrs["cutoff_elastic_collisions"] >= 1
+
+
+def test_the_exact_elastic_solution_carries_no_rounding_of_its_own():
+    """x0 + v t folded at the walls, against the same sum in 60-digit decimals: equal to the last
+    bit, where the float sum is off by ~eps v t (the floor the position error would otherwise have)."""
+    from decimal import Decimal, getcontext
+
+    from granular_gas.cases import exact_elastic_positions
+
+    getcontext().prec = 60
+    rng = np.random.default_rng(5)
+    length, t = 1000.0, 123456.789
+    x0, v0 = np.sort(rng.uniform(0, length, 50)), rng.uniform(-1, 1, 50)
+    want = []
+    for x, v in zip(x0, v0):
+        y = (Decimal(float(x)) + Decimal(float(v)) * Decimal(t)) % Decimal(2 * length)
+        y = y if y >= 0 else y + Decimal(2 * length)
+        want.append(float(Decimal(2 * length) - y if y > Decimal(length) else y))
+    got = exact_elastic_positions(x0, v0, length, t)
+    np.testing.assert_array_equal(got, np.sort(want))
+    y = np.mod(x0 + v0 * t, 2 * length)
+    floats = np.sort(np.where(y > length, 2 * length - y, y))
+    assert np.abs(floats - got).max() > 0  # the float sum does round: the test can tell them apart

@@ -99,11 +99,19 @@ def exact_elastic_positions(x0, v0, length, t):
 
     Equal masses exchange velocities, so the gas is a set of free "ghost"
     particles that pass through each other and reflect at the walls; each
-    ghost unfolds onto a circle of circumference 2L.
+    ghost unfolds onto a circle of circumference 2L.  Computed in exact
+    rationals of the float inputs and rounded once: in floats x0 + v t would
+    itself carry a rounding of about eps (L + |v| t), as large as the error
+    it is meant to measure once |v| t >> L.
     """
-    y = np.mod(np.asarray(x0, float) + np.asarray(v0, float) * t, 2 * length)
-    y = np.where(y > length, 2 * length - y, y)
-    return np.sort(y)
+    from fractions import Fraction
+
+    circle, half, tt = Fraction(2 * float(length)), Fraction(float(length)), Fraction(float(t))
+    y = []
+    for x, v in zip(np.asarray(x0, float).tolist(), np.asarray(v0, float).tolist()):
+        u = (Fraction(x) + Fraction(v) * tt) % circle
+        y.append(float(circle - u if u > half else u))
+    return np.sort(np.asarray(y, float))
 
 
 def elastic_error(kw):

@@ -65,7 +65,10 @@ def log_ticks(ax, axis="both"):
 
 
 def numerics(table, outputs):
-    """The engine's own error against wall time: energy ledger and, at alpha = 1, positions."""
+    """The engine's own error: the energy ledger against events (left) and, at
+    alpha = 1, the positions against the exact solution against the physical
+    time t (right), beside the resolution of a position after time t,
+    eps (L + v_max t) / (L/n): a position x0 + v t is a float of that size."""
 
     fig, (left, right) = figure(1, 2, figsize=(8.4, 3.9), layout="constrained")
     eps = np.finfo(float).eps
@@ -82,12 +85,22 @@ def numerics(table, outputs):
     left.set_title(f"α = {led['alpha'].iloc[0]:g}, n = {int(led['n'].iloc[0])}, {led['boundary'].iloc[0]}: energy ledger", fontsize=8)
     _below(left)
     el = table[table["kind"] == "elastic"]
-    right.loglog(el["events"], np.maximum(el["position_error"].astype(float).values, 1e-18), "o-", ms=4, color=colours(1)[0],
-                 label="max |x − x_exact| / (L/n)")
-    right.axhline(eps, color="k", lw=0.8, ls=":", label=f"machine epsilon ({eps:.1e})")
-    right.set_xlabel("events")
+    t = el["t_end"].astype(float).values
+    err = el["position_error"].astype(float).values
+    label = "max |x − x_exact| / (L/n)"
+    if "position_resolution" in el:
+        ratio = err / el["position_resolution"].astype(float).values
+        label += f": {ratio.min():.2g} … {ratio.max():.2g} times the resolution"
+    right.loglog(t, np.maximum(err, 1e-18), "o-", ms=4, color=colours(1)[0], label=label)
+    if "position_resolution" in el:
+        length, v_max = float(el["length"].iloc[0]), float(el["v_max"].iloc[0])
+        right.loglog(t, el["position_resolution"].astype(float).values, "k:", lw=1.0,
+                     label=f"a position's resolution: ε (L + v_max t) / (L/n), L = {length:g}, v_max = {v_max:g}")
+    right.set_xlabel("physical time t")
     right.set_ylabel("position error (units of the mean gap)")
-    right.set_title(f"α = {el['alpha'].iloc[0]:g}, n = {int(el['n'].iloc[0])}, {el['boundary'].iloc[0]}: exact solution", fontsize=8)
+    events = ", ".join(f"{e:.0e}" for e in el["events"].astype(float))
+    right.set_title(f"α = {el['alpha'].iloc[0]:g}, n = {int(el['n'].iloc[0])}, {el['boundary'].iloc[0]}: exact solution\n(events: {events})",
+                    fontsize=8)
     _below(right)
     save(fig, outputs)
 
