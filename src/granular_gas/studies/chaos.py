@@ -56,15 +56,27 @@ def render(s):
 # str.format, e.g. {figures[clusters][min_grains]})
 CAPTIONS = {
     "molecular_chaos": (
-        'The molecular-chaos test on a ring: the measured cooling rate ``-d ln T/d tau`` (centred '
+        'The molecular-chaos test on a ring (ensemble ``{beyond[chaos]}``, n = '
+        '{ensembles[chaos][n][0]}): the measured cooling rate ``-d ln T/d tau`` (centred '
         'difference of the ensemble mean; black line), the collision average ``(1 - alpha^2) R`` with ``R'
         ' = <g^2>/(4T)`` over the collisions of each interval (exact energy bookkeeping; open circles, a '
         'subset of the intervals) and the prediction ``(1 - alpha^2) <|g|^3>/(4T <|g|>)`` with g the '
         'difference of two independent velocities drawn from the distribution measured at the same tau '
-        "(squares). All three are shown divided by ``1 - alpha^2``; dotted: 0.9, the uniform start's rate"
-        " from kinetic theory. The lower panels show the collision average (at the measured rate's tau) "
-        'minus the measured rate, which agree to within the line width above. Vertical lines: collapse '
-        'onsets of the seeds.'
+        "(squares, over the seeds still running). All three are shown divided by ``1 - alpha^2``; dotted: "
+        "0.9, the uniform start's rate from kinetic theory. The measured rate and the collision average "
+        'are taken over every seed: each series stops at the first tau where a seed has ended (at its '
+        'collapse or its tau_end). Where the measured rate dips before the collapse onsets (vertical '
+        'lines; at the smaller alpha it falls nearly to zero and recovers), the collision average dips '
+        'with it: the dip is the gas\'s, not an error of the measurement, as collisions concentrate '
+        'inside forming clusters whose small relative velocities remove little energy per collision. '
+        'The lower panels show the collision average (at the measured rate\'s tau) minus the measured '
+        'rate: the check that the engine\'s per-collision bookkeeping and the change of ln T agree. Their '
+        'steady one-signed offset is the bookkeeping\'s own: R divides g^2 by T after each collision, ln T '
+        'changes by ln(1 - x) with x the energy fraction a collision removes, of order (1 - alpha^2)/n, and '
+        'the two differ at second order in x: relatively about (1 - alpha^2) <g^4>/(4 n T <g^2>) over the '
+        'collisions: (10/7) (1 - alpha^2)/n for the uniform start, 2 (1 - alpha^2)/n for a Gaussian, '
+        'so that the drawn offset falls with the rate and with 1 - alpha^2; beyond it the two agree to '
+        'the noise of the record.'
     ),
 }
 
