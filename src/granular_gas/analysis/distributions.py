@@ -184,3 +184,28 @@ def tail_excess(tails, cut):
         z = math.nan
     verdict = "wider" if z > 2 else "narrower" if z < -2 else "Gaussian-like" if math.isfinite(z) else "undetermined"
     return {"tail": mean, "tail_se": se, "seeds": count, "gaussian": g, "tail_z": z, "wings": verdict}
+
+
+def flat_top_noise(distributions, draws=400, seed=0):
+    """The 2.5% and 97.5% points of P(0)/max P that histograms of a single flat
+    top give: grains drawn uniformly on |c| < sqrt(3) (the uniform start's
+    shape, where P(0)/max P = 1), as many as the fewest any histogram of
+    ``distributions`` has, binned like them and reduced as the shape table
+    does (mean of the two bins nearest c = 0 over the largest).  A value in
+    this band is what counting noise alone gives without a second peak; a
+    rounder single top would give values nearer 1.  None without a
+    ``grains`` column."""
+    if "grains" not in distributions or not len(distributions):
+        return None
+    first = distributions[(distributions["alpha"] == distributions["alpha"].iloc[0]) & (distributions["tau"] == distributions["tau"].iloc[0])]
+    c = np.sort(first["c"].values)
+    half = np.diff(c).mean() / 2
+    edges = np.concatenate([c - half, [c[-1] + half]])
+    top = math.sqrt(3.0)
+    p = np.clip(np.minimum(edges[1:], top) - np.maximum(edges[:-1], -top), 0, None)
+    p /= p.sum()
+    grains = int(distributions["grains"].min())
+    centre = np.argsort(np.abs(c))[:2]
+    counts = np.random.default_rng(seed).multinomial(grains, p, size=draws).astype(float)
+    ratio = counts[:, centre].mean(axis=1) / counts.max(axis=1)
+    return float(np.quantile(ratio, 0.025)), float(np.quantile(ratio, 0.975))

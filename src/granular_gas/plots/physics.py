@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ..theory import BETA_STICKY, K_GAUSSIAN, K_UNIFORM, KURTOSIS_GAUSSIAN, KURTOSIS_UNIFORM
+from ..analysis.distributions import flat_top_noise
 from .accuracy import log_ticks
 from .style import colours, figure, save
 
@@ -137,31 +138,6 @@ def physical_time(curves, table, outputs):
     save(fig, outputs)
 
 
-def flat_top_noise(distributions, draws=400, seed=0):
-    """The 2.5% and 97.5% points of P(0)/max P that histograms of a single flat
-    top give: grains drawn uniformly on |c| < sqrt(3) (the uniform start's
-    shape, where P(0)/max P = 1), as many as the fewest any histogram of
-    ``distributions`` has, binned like them and reduced as the shape table
-    does (mean of the two bins nearest c = 0 over the largest).  A value in
-    this band is what counting noise alone gives without a second peak; a
-    rounder single top would give values nearer 1.  None without a
-    ``grains`` column."""
-    if "grains" not in distributions or not len(distributions):
-        return None
-    first = distributions[(distributions["alpha"] == distributions["alpha"].iloc[0]) & (distributions["tau"] == distributions["tau"].iloc[0])]
-    c = np.sort(first["c"].values)
-    half = np.diff(c).mean() / 2
-    edges = np.concatenate([c - half, [c[-1] + half]])
-    top = math.sqrt(3.0)
-    p = np.clip(np.minimum(edges[1:], top) - np.maximum(edges[:-1], -top), 0, None)
-    p /= p.sum()
-    grains = int(distributions["grains"].min())
-    centre = np.argsort(np.abs(c))[:2]
-    counts = np.random.default_rng(seed).multinomial(grains, p, size=draws).astype(float)
-    ratio = counts[:, centre].mean(axis=1) / counts.max(axis=1)
-    return float(np.quantile(ratio, 0.025)), float(np.quantile(ratio, 0.975))
-
-
 def velocity_shape(table, distributions, depth, outputs):
     """Kurtosis and bimodality over the cooling depth, for every alpha, and the
     distributions at one depth.
@@ -195,7 +171,7 @@ def velocity_shape(table, distributions, depth, outputs):
     if band is not None:
         mid.axhspan(*band, color="0.8", lw=0, zorder=0)
     mid.set_xlabel("cooling depth ln(T0/T)" + offset)
-    mid.set_ylabel("P(0) / max P  (< 1: two peaks)")
+    mid.set_ylabel("P(0) / max P  (below grey: two peaks)")
     mid.set_title("bimodality (grey: histogram noise)", fontsize=8)
     for a, c in zip(alphas, cols):
         s = table[table["alpha"] == a]
