@@ -8,6 +8,9 @@ from ..theory import K_GAUSSIAN, K_UNIFORM
 from .style import colours, figure, save
 
 MARKERS = "os^Dv<>P"
+# the trend lines of alphas whose k_alpha agree lie on one another: each its own dash pattern,
+# and each later one thinner, so that coinciding lines show as nested stripes
+DASHES = ["-", (0, (6, 2)), (0, (3, 1.5, 1, 1.5)), (0, (1.5, 1.5)), (0, (8, 2, 2, 2)), (0, (4, 1))]
 
 
 def k_alpha_vs_n(fits, growth, old, outputs, style=None):
@@ -33,14 +36,16 @@ def k_alpha_vs_n(fits, growth, old, outputs, style=None):
     per_alpha = growth[growth["alpha"].astype(str) != "pooled"] if len(growth) else growth
     for j, (a, col, d) in enumerate(zip(alphas, cols, shifts)):
         g = fits[fits["alpha"] == a].sort_values("n")
+        # open markers hollow (not white-filled): an error bar shorter than the marker stays seen through it
         ax.errorbar(g["n"] * 10**d, g["k_alpha"], yerr=g["k_alpha_se"], fmt=MARKERS[j % len(MARKERS)], ms=3.8, color=col,
-                    mfc=col if j % 2 == 0 else "white", capsize=2, lw=1, label=f"α = {a:g}")
+                    mfc=col if j % 2 == 0 else "none", capsize=2, lw=1, label=f"α = {a:g}")
         row = per_alpha[per_alpha["alpha"].astype(float) == a] if len(per_alpha) else per_alpha
         if len(row):
             r = row.iloc[0]
             x = np.log10(ns)
-            ax.plot(ns * 10**d, r["k_at_n_min"] + r["slope"] * (x - x.min()), color=col, lw=0.8)
-    ax.errorbar(old["n"] * 10 ** shifts[-1], old["k"], yerr=old["k_se"], fmt="X--", color="0.4", ms=4, capsize=2, lw=0.8,
+            ax.plot(ns * 10**d, r["k_at_n_min"] + r["slope"] * (x - x.min()), color=col, lw=1.6 * 0.85**j,
+                    ls=DASHES[j % len(DASHES)])
+    ax.errorbar(old["n"] * 10 ** shifts[-1], old["k"], yerr=old["k_se"], fmt="x--", color="0.4", ms=6, mew=1.4, capsize=2, lw=0.8,
                 label="the paper's k: slope through\nthe origin (for comparison)")
     ax.axhline(K_UNIFORM, color="k", ls=":", lw=0.8, label=f"k = {K_UNIFORM:g}: uniform start's\ninitial rate")
     ax.set_xscale("log")
@@ -63,5 +68,13 @@ def k_alpha_vs_n(fits, growth, old, outputs, style=None):
     ax.set_title(title, fontsize=8)
     handles, labels = ax.get_legend_handles_labels()
     order = sorted(range(len(labels)), key=lambda i: labels[i].startswith(("k =", "Haff")))  # results first, references last
-    ax.legend([handles[i] for i in order], [labels[i] for i in order], loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+    from matplotlib.lines import Line2D
+
+    # the trend lines' patterns in the legend, beside each alpha's marker
+    for i, (h, lab) in enumerate(zip(handles, labels)):
+        if lab.startswith("α = "):
+            j = alphas.index(float(lab[len("α = "):]))
+            handles[i] = (h, Line2D([], [], color=cols[j], lw=1.6 * 0.85**j, ls=DASHES[j % len(DASHES)]))
+    ax.legend([handles[i] for i in order], [labels[i] for i in order], loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False,
+              handlelength=3.2)
     save(fig, outputs)

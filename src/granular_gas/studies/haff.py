@@ -328,8 +328,10 @@ CAPTIONS = {
         'Figure 5 of the paper, as k_alpha = 2 gamma/(1 - alpha^2) against n: one colour, marker and fill'
         ' per alpha, each point with its calibrated standard error (the variance model checked by the '
         'calibration scene), the alphas offset sideways in n (within the range the axis label states) so '
-        'that their error bars do not hide each other; thin lines: the weighted fit of k_alpha against '
-        'log10 n per alpha, whose pooled slope and 95% interval the title gives. Grey crosses, dashed: '
+        'that their error bars do not hide each other (open markers are hollow, so that a bar shorter than '
+        'its marker shows through); lines: the weighted fit of k_alpha against log10 n per alpha, in '
+        "its colour and its own dash pattern (the legend's), each later one thinner so that fits that "
+        'agree show as nested stripes; the title gives their pooled slope and its 95% interval. Grey crosses, dashed: '
         "the paper's single k per n (slope of 2 gamma against 1 - alpha^2 through the origin), for "
         "comparison only. Dotted: k = 0.9, molecular chaos for the paper's uniform start. The axis spans "
         "the points and k = 0.9; Haff's k = 1 (molecular chaos for a Gaussian start) is drawn only if it "
