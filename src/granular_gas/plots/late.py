@@ -17,7 +17,12 @@ def _label(row):
 
 
 def _pm(x, e, digits=3):
-    return f"{x:.{digits}f} ± {e:.{digits}f}" if math.isfinite(e) else f"{x:.{digits}f}"
+    """x ± e with at least ``digits`` decimals, more where the se needs them for its first two digits (at most 6)."""
+    if not math.isfinite(e):
+        return f"{x:.{digits}f}"
+    if e > 0:
+        digits = min(6, max(digits, 1 - math.floor(math.log10(e))))
+    return f"{x:.{digits}f} ± {e:.{digits}f}"
 
 
 def late_regime(exponents, curves, clusters, profile, outputs):
@@ -70,7 +75,7 @@ def late_regime(exponents, curves, clusters, profile, outputs):
             else:
                 mass.loglog(cl["t_omega0"], cl["mass"], "o" if own else "x", color=c, ms=3.0, ls="none", alpha=0.6, label=f"{_label(row)}: {z}")
         if np.isfinite(row["t_from"]):
-            for ax in (local, comp):
+            for ax in (local, comp, mass):  # z is fitted over the same window as beta
                 ax.axvspan(row["t_from"], row["t_to"], color="0.85", alpha=0.12, lw=0)
     local.axhline(BETA_STICKY, color="0.4", ls=":", lw=1.0, label="β = 2/3 (Ben-Naim et al.)")
     local.set_xlabel("t ω0 (initial collision times)")
@@ -90,7 +95,8 @@ def late_regime(exponents, curves, clusters, profile, outputs):
     mass.loglog(s, s ** BETA_STICKY, color="0.5", ls=":", lw=0.8, label="t^(2/3)")
     mass.set_xlabel("t ω0")
     mass.set_ylabel("cluster mass (grains)")
-    mass.set_title("grains moving together (2 × the lag where the velocity\ncorrelation falls to 1/2), both gases; z: fit of mass ~ t^z", fontsize=9)
+    mass.set_title("grains moving together (2 × the lag where the velocity\ncorrelation falls to 1/2), both gases; z: fit of mass ~ t^z\n"
+                   "over the shaded window (as β's)", fontsize=9)
     mass.legend(**below)
     # one n only (the smallest): the profiles of several n would not share an axis
     profile = profile[profile["n"] == profile["n"].min()] if len(profile) else profile
