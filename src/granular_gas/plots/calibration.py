@@ -27,6 +27,9 @@ def calibration(table, accepted, outputs):
     R = int(t["replicates"].min()) if len(t) else 0
     ax.set_title(f"Error calibration at the published points: {R} replicates each", fontsize=8)
     ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1))
-    values = np.concatenate([t["ratio"] + t["ratio_se"], t["ratio_loo"], t["ratio_own_seeds"]])
-    ax.set_xlim(0.5, max(1.5, float(np.nanmax(values)) * 1.05))
+    # the range of the points, the accepted band and 1 (a fixed 0.5-1.5 left 40% of it empty)
+    values = np.concatenate([t["ratio"] + t["ratio_se"], t["ratio"] - t["ratio_se"], t["ratio_loo"], t["ratio_own_seeds"], list(accepted), [1.0]])
+    lo, hi = float(np.nanmin(values)), float(np.nanmax(values))
+    pad = 0.08 * (hi - lo)
+    ax.set_xlim(lo - pad, hi + pad)
     save(fig, outputs)

@@ -94,7 +94,7 @@ FIGURES = {
     "resolution": {"resolution": ("resolution", "resolution.rst", "Accuracy")},
     "stiff": {"stiff_cases": ("stiff_cases", "stiff_cases.rst", "Accuracy")},
     "numerics": {"numerics_error": ("numerics_error", "numerics.rst", "Accuracy")},
-    "cost": {"error_vs_cost": ("error_vs_cost", "error_vs_cpu.rst", "Accuracy")},
+    "cost": {"error_vs_cost": ("error_vs_cost", "error_vs_cost.rst", "Accuracy")},
 }
 
 # a study's declarations for the workflow: their effect is all in a rule's

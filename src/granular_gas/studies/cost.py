@@ -74,10 +74,12 @@ CAPTIONS = {
         "(right) start, against the engine's work: the grain-grain collisions of the S seeds a point "
         'uses, for a ladder of n (colours) and numbers of seeds S (the title lists them). Lines: the '
         "variance model's error (fitted to the ladder's own seeds); dots: the error estimated from the S seeds of each point "
-        'alone; dotted: a line proportional to cost^(-1/2); dashed red, with its value: the deviation of '
-        '2 gamma from kinetic theory (0.9 (1 - alpha^2) uniform, 1 - alpha^2 Gaussian), a systematic part'
-        ' that more seeds do not remove. soonest.csv names the cheapest (n, seeds) reaching each target '
-        'error.'
+        'alone. The S seeds of a point are the first S of the ladder\'s seeds at its n (nested sets), so the '
+        'dots of one n are not independent of each other. Dotted: a line proportional to cost^(-1/2) '
+        'through the cheapest point; dashed red, with its value: the largest over n of the relative '
+        'deviation of 2 gamma, fitted to all of the ladder\'s seeds at that n, from kinetic theory '
+        '(0.9 (1 - alpha^2) uniform, 1 - alpha^2 Gaussian), a systematic part that more seeds do not '
+        'remove. soonest.csv names the cheapest (n, seeds) reaching each target error.'
     ),
 }
 
