@@ -262,7 +262,7 @@ def clusters(snapshot, table, run, outputs, regularization_note, style=None):
     save(fig, outputs)
 
 
-def velocity_distributions(distributions, moments, runs, run, outputs, regularization_note, style=None):
+def velocity_distributions(distributions, moments, runs, run, outputs, regularization_note, style=None, tail_states=6):
     """Figure 7: distributions of v/sqrt(T) at equal physical time t omega0, with a Gaussian of the same variance.
 
     One panel per time on linear axes, and one for each seed's state at its
@@ -313,8 +313,11 @@ def velocity_distributions(distributions, moments, runs, run, outputs, regulariz
             if i < k - cols:
                 ax.tick_params(labelbottom=False)
         tails = fig.add_subplot(grid[rows, :])
-        tcols = colours(k, (style or {}).get("cmap", "viridis"))
-        for key, colour in zip(keys, tcols):
+        # at most tail_states states on the log panel (a dozen shades of one map cannot be told apart):
+        # evenly over the list, the first and the last (the stall) always among them
+        pick = keys if k <= tail_states else [keys[i] for i in np.unique(np.round(np.linspace(0, k - 1, tail_states)).astype(int))]
+        tcols = colours(len(pick), (style or {}).get("cmap", "viridis"))
+        for key, colour in zip(pick, tcols):
             d = shown[(shown["state"] == key[0]) & (shown["t_omega0"] == key[1])]
             dens = d["density"].values.astype(float)
             label = f"t ω0 = {key[1]:.3g}" if key[0] == "t" else "at the stall"
@@ -328,8 +331,9 @@ def velocity_distributions(distributions, moments, runs, run, outputs, regulariz
             tails.set_ylim(0.5 * float(positive.min()), 2 * top)
         tails.set_xlabel("v / √T")
         tails.set_ylabel("P (log)")
-        tails.set_title("the tails: every state on a log scale", fontsize=8, pad=2)
-        _outside_legend(tails, ncol=2 if k > 6 else 1, fontsize=7)
+        tails.set_title("the tails on a log scale: " + ("every state above" if len(pick) == k else f"{len(pick)} of the {k} states above"),
+                        fontsize=8, pad=2)
+        _outside_legend(tails)
         # the statistics against t, with the stalls marked
         kurt = fig.add_subplot(grid[rows + 1, : max(cols // 2, 1)])
         tail = fig.add_subplot(grid[rows + 1, max(cols // 2, 1):] if cols > 1 else grid[rows + 1, 0])
@@ -352,7 +356,7 @@ def velocity_distributions(distributions, moments, runs, run, outputs, regulariz
         kurt.set_title("kurtosis ⟨c⁴⟩/⟨c²⟩² (dashed: Gaussian 3, dotted: uniform 1.8)", fontsize=7, pad=2)
         tail.set_ylabel(f"P(|c| > {cut:g}) (%) ± se")
         tail.set_title(f"wide wings? the tail fraction against a Gaussian's", fontsize=7, pad=2)
-        _outside_legend(tail, fontsize=6)
+        _outside_legend(tail)
     fig.suptitle(
         f"Figure 7: velocity distributions at equal physical time; α = {float(run['alpha']):g}, n = {int(run['n'])}, "
         f"L = {float(run['length']):g}, {seeds_all} seeds; dashed: Gaussian of the same variance\n{regularization_note}",

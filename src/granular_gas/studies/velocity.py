@@ -149,6 +149,8 @@ def headline(s):
 
 # the figures' captions (the report's; rendered with the expanded config by
 # str.format, e.g. {figures[clusters][min_grains]})
+# the most states figure 7's log panel draws: a dozen shades of one colour map cannot be told apart
+TAIL_STATES = 6
 CAPTIONS = {
     "fig7": (
         'Figure 7 of the paper at equal physical time: the distribution of the scaled velocity v/sqrt(T) '
@@ -157,8 +159,9 @@ CAPTIONS = {
         "at each seed's clock stall (red); dashed: a Gaussian of the same variance. The case collapses "
         'without regularisation, so it runs with the TC model (title: t_c and the elastic fraction); the '
         'TC model passes a slow collapse at which the clock stalls: tau runs on while t hardly advances, '
-        'so every later tau shows the state at the stall. Below: every state on a log scale, for the '
-        'tails; the kurtosis and the tail fraction (grains with abs(c) > 3) against t omega0 with their '
+        'so every later tau shows the state at the stall. Below: the states on a log scale, for the '
+        f'tails (at most {TAIL_STATES}, evenly over those above, the first and the stall among them; the title '
+        'says how many); the kurtosis and the tail fraction (grains with abs(c) > 3) against t omega0 with their '
         "standard errors over seeds (dashed: the Gaussian's 3 and 0.27%; shaded: the range of the seeds' "
         "stalls; triangles: the runs' end). Wide wings or not is read from the tail fraction against the "
         "Gaussian's, in the results block."
@@ -179,7 +182,7 @@ def plot(tables, outputs, style):
     runs = tables["runs"]
     r = runs.iloc[0]
     note = regularization_note(r["regularization"], r["t_c"], r["delta"], float(runs["regularized_fraction"].mean()))
-    velocity_distributions(tables["distributions"], tables["moments"], runs, r, outputs["fig7"], note, style=style)
+    velocity_distributions(tables["distributions"], tables["moments"], runs, r, outputs["fig7"], note, style=style, tail_states=TAIL_STATES)
 
 
 # -- what the workflow's compute rule reads (granular_gas.studies.compute_rule) --
