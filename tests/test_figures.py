@@ -229,3 +229,27 @@ def test_figure_6_draws_every_positive_gap_where_it_is(tmp_path):
     assert np.isclose(dots.min(), 1e-20, rtol=1e-12) and len(dots) == n - 2  # every positive gap, at its value
     assert len(marks) == 1 and marks[0] < 1e-20  # the touching pair, below the smallest gap
     assert top.get_ylim()[0] < marks[0]
+
+
+@pytest.mark.parametrize("log", [False, True])
+def test_figures_2_3_draw_the_mean_solid_only_over_every_seed(log, tmp_path):
+    """Where runs have stopped the mean is over fewer seeds (it steps): dashed and faint there, never solid."""
+    from granular_gas.plots import figures
+
+    tau = np.linspace(0, 20, 41)
+    count = np.where(tau <= 12, 3, 2)
+    ln_t = -0.1 * tau
+    curves = pd.DataFrame({"n": 1000, "alpha": 0.9, "seeds": 3, "tau": tau, "count": count, "ln_T_rel_mean": ln_t,
+                           "ln_T_sd": 0.01, "T_rel_mean": np.exp(ln_t), "T_rel_sd": 0.01})
+    onsets = pd.DataFrame({"n": [1000], "alpha": [0.9], "seed": [1], "collapse_tau": [12.5]})
+    with kept() as figs:
+        figures.temperature(curves, onsets, None, [tmp_path / "f.png"], log=log)
+    ax = figs[0].axes[0]
+    solid = [ln for ln in ax.lines if ln.get_label() == "α = 0.9"][0]
+    dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--" and ln.get_color() == solid.get_color()]
+    x = np.asarray(solid.get_xdata(), float)
+    y = np.asarray(solid.get_ydata(), float)
+    full = np.asarray(count[tau > 0] if not log else count) >= 3
+    assert np.isfinite(y[full]).all() and np.isnan(y[~full]).all(), "solid where a seed has stopped"
+    assert len(dashed) == 1 and np.isfinite(np.asarray(dashed[0].get_ydata(), float)[~full]).all()
+    assert len(x) == len(full)

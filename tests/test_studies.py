@@ -401,6 +401,10 @@ def test_shape_of_a_uniform_distribution_has_no_peak_at_zero():
     r = s["alphas"][0]
     assert r["depth"] == pytest.approx(1.5) and r["centre_over_peak"] == pytest.approx(1.0)
     assert r["kurtosis"] == pytest.approx(KURTOSIS_UNIFORM, abs=0.03)
+    # one flat top is never called two peaks: not below the band its own counting noise gives
+    lo, hi = s["noise_band"]
+    assert 0 < lo < hi <= 1 and not r["below_noise"]
+    assert "below the noise band" not in shape.render(s).split("\n\n", 1)[1]  # the table, after the sentence naming the band
 
 
 def test_stiff_counts_statuses_and_non_finite_cells():
