@@ -73,7 +73,10 @@ def late_regime(exponents, curves, clusters, profile, outputs):
             if gas == "sticky":
                 mass.loglog(g.index, g.values, color=c, lw=1.4, label=f"sticky gas: {z}")
             else:
-                mass.loglog(cl["t_omega0"], cl["mass"], "o" if own else "x", color=c, ms=3.0, ls="none", alpha=0.6, label=f"{_label(row)}: {z}")
+                # hollow rings, larger for the earlier alphas: where two alphas' masses agree both stay seen
+                ring = 3.0 + 1.6 * (len(inel) - 1 - inel.index(k))
+                mass.loglog(cl["t_omega0"], cl["mass"], "o" if own else "x", color=c, ms=ring, mfc="none", mew=0.8, ls="none", alpha=0.7,
+                            label=f"{_label(row)}: {z}")
         if np.isfinite(row["t_from"]):
             for ax in (local, comp, mass):  # z is fitted over the same window as beta
                 ax.axvspan(row["t_from"], row["t_to"], color="0.85", alpha=0.12, lw=0)
@@ -90,7 +93,7 @@ def late_regime(exponents, curves, clusters, profile, outputs):
     comp.set_ylabel("(T/T0) (t ω0)^(2/3)")
     comp.set_title("T t^(2/3): flat where β = 2/3 (dotted: Haff)", fontsize=9)
     comp.set_ylim(bottom=max(1e-2, float(np.nanmin(curves["compensated"])) * 0.8))
-    below = dict(loc="upper center", bbox_to_anchor=(0.5, -0.14), fontsize=LEGEND, ncol=1, frameon=False)
+    below = dict(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=LEGEND, ncol=1, frameon=False)
     s = np.geomspace(max(1.0, float(clusters["t_omega0"].min())), float(clusters["t_omega0"].max()), 20)
     mass.loglog(s, s ** BETA_STICKY, color="0.5", ls=":", lw=0.8, label="t^(2/3)")
     mass.set_xlabel("t ω0")

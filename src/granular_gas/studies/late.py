@@ -367,9 +367,10 @@ CAPTIONS = {
         'advance); the legend gives each windowed beta. (b) T/T0 (t omega0)^(2/3), mean over seeds: flat '
         "where T ~ t^(-2/3); dotted: Haff's law with k = 0.9, no free parameter. (c) Cluster mass against"
         ' t omega0, one estimator for both gases: the size of the groups of grains moving together, twice'
-        ' the lag at which the velocity correlation along the ring falls to 1/2 (dots: the inelastic gas '
-        'per seed; black line: the sticky gas, mean over seeds); dotted: t^(2/3); the legend gives each '
-        'fitted exponent z of mass ~ t^z. (d, e) The velocity profile v/sqrt(T) at t_end of one seed per '
+        ' the lag at which the velocity correlation along the ring falls to 1/2 (rings: the inelastic gas '
+        'per seed, larger for the smaller alpha so that agreeing values stay seen; black line: the sticky '
+        'gas, mean over seeds); dotted: t^(2/3); shaded: the fit window, the same as beta\'s; the legend '
+        'gives each fitted exponent z of mass ~ t^z. (d, e) The velocity profile v/sqrt(T) at t_end of one seed per '
         'alpha, against position and against grain index, offset by 3 per alpha; where the axis label '
         'says so, a window of the grains.'
     ),
