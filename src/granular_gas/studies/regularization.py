@@ -108,7 +108,8 @@ def render(s):
         ref = rows[0]["reference"]
         lines += ["", f"{scene} scene, against {ref}:", "",
                   md_table(["variant", ":pairs", *(":" + h for h in head)], [[_name(r), r["pairs"], *(_d(r, k) for k in keys)] for r in rows])]
-    lines += ["", "Unpaired (`tables/regularization_convergence.csv`): final ln(T/T0), mean ± se over the seeds that reached τ_end; "
+    lines += ["", "Unpaired (`tables/regularization_convergence.csv`, every variant of a scene over the same seeds): final ln(T/T0), "
+              "mean ± se over the seeds that reached τ_end; "
               "the percentage of collisions made elastic; collapsed seeds.", ""]
     table = []
     for r in sorted(s["variants"], key=lambda r: (r["scene"], r["model"], r["parameter"])):
