@@ -166,12 +166,22 @@ def test_paper_figures_at_the_default_size_have_clean_layouts(tmp_path):
 
 
 def test_figure_4_separates_the_n_series(tmp_path):
-    """One series per n must be told apart: their points may not sit on one another."""
+    """One series per n must be told apart: their points may not sit on one another;
+    the top panel (2 gamma against alpha^2, slope -k) draws every point at its true alpha^2,
+    since a sideways offset there moves a point across the lines of k."""
     tables = haff_tables()
     figs = dict(build("haff", tables, tmp_path))
     fig = figs["fig4"]
     fig.canvas.draw()
-    for ax in fig.axes:
+    top = fig.axes[0]
+    true = np.unique(tables["fits"]["alpha"].values ** 2)
+    marked = [ln for ln in top.lines if ln.get_marker() not in ("None", None, "")]
+    assert len(marked) == tables["fits"]["n"].nunique()
+    for ln in marked:
+        assert np.allclose(np.sort(ln.get_xdata()), true, rtol=0, atol=1e-12), "top panel: points off their alpha^2"
+    sizes = [ln.get_markersize() for ln in marked]
+    assert len(set(sizes)) == len(sizes), "top panel: the n series at one alpha^2 need rings of distinct sizes"
+    for ax in fig.axes[1:]:
         centres = [np.round(c.get_offsets() if hasattr(c, "get_offsets") else c.get_xydata(), 9)
                    for c in ax.lines if c.get_marker() not in ("None", None, "") and c.get_linestyle() in ("None", "none")]
         if len(centres) < 2:
@@ -219,3 +229,27 @@ def test_figure_6_draws_every_positive_gap_where_it_is(tmp_path):
     assert np.isclose(dots.min(), 1e-20, rtol=1e-12) and len(dots) == n - 2  # every positive gap, at its value
     assert len(marks) == 1 and marks[0] < 1e-20  # the touching pair, below the smallest gap
     assert top.get_ylim()[0] < marks[0]
+
+
+@pytest.mark.parametrize("log", [False, True])
+def test_figures_2_3_draw_the_mean_solid_only_over_every_seed(log, tmp_path):
+    """Where runs have stopped the mean is over fewer seeds (it steps): dashed and faint there, never solid."""
+    from granular_gas.plots import figures
+
+    tau = np.linspace(0, 20, 41)
+    count = np.where(tau <= 12, 3, 2)
+    ln_t = -0.1 * tau
+    curves = pd.DataFrame({"n": 1000, "alpha": 0.9, "seeds": 3, "tau": tau, "count": count, "ln_T_rel_mean": ln_t,
+                           "ln_T_sd": 0.01, "T_rel_mean": np.exp(ln_t), "T_rel_sd": 0.01})
+    onsets = pd.DataFrame({"n": [1000], "alpha": [0.9], "seed": [1], "collapse_tau": [12.5]})
+    with kept() as figs:
+        figures.temperature(curves, onsets, None, [tmp_path / "f.png"], log=log)
+    ax = figs[0].axes[0]
+    solid = [ln for ln in ax.lines if ln.get_label() == "α = 0.9"][0]
+    dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--" and ln.get_color() == solid.get_color()]
+    x = np.asarray(solid.get_xdata(), float)
+    y = np.asarray(solid.get_ydata(), float)
+    full = np.asarray(count[tau > 0] if not log else count) >= 3
+    assert np.isfinite(y[full]).all() and np.isnan(y[~full]).all(), "solid where a seed has stopped"
+    assert len(dashed) == 1 and np.isfinite(np.asarray(dashed[0].get_ydata(), float)[~full]).all()
+    assert len(x) == len(full)

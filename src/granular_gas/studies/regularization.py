@@ -30,7 +30,15 @@ def load(inputs, variants):
 def compute(data, scenes, references):
     """``references``: {scene: [model, value]}, the scene's own setting, against which every variant is paired."""
     rows, curves, sizes, paired = [], [], [], []
+    # a scene's setting may have an ensemble of its own larger than its variants': its row and
+    # curve are taken over the seeds every variant of the scene has, so that no difference
+    # between variants is one of seeds (the paired rows below use every pair anyway)
+    common = {}
+    for scene, _, _, runs in data["variants"]:
+        seeds = {int(r.attrs["seed"]) for r in runs}
+        common[scene] = common.get(scene, seeds) & seeds
     for scene, model, value, runs in data["variants"]:
+        runs = [r for r in runs if int(r.attrs["seed"]) in common[scene]]
         spec = scenes[scene]
         row, sz = variant_row(model, value, runs, spec.get("gap_fraction", 0.1), spec.get("min_grains", 10), spec.get("kurtosis_tau", ()))
         rows.append({"scene": scene, **row})
@@ -100,7 +108,8 @@ def render(s):
         ref = rows[0]["reference"]
         lines += ["", f"{scene} scene, against {ref}:", "",
                   md_table(["variant", ":pairs", *(":" + h for h in head)], [[_name(r), r["pairs"], *(_d(r, k) for k in keys)] for r in rows])]
-    lines += ["", "Unpaired (`tables/regularization_convergence.csv`): final ln(T/T0), mean ± se over the seeds that reached τ_end; "
+    lines += ["", "Unpaired (`tables/regularization_convergence.csv`, every variant of a scene over the same seeds): final ln(T/T0), "
+              "mean ± se over the seeds that reached τ_end; "
               "the percentage of collisions made elastic; collapsed seeds.", ""]
     table = []
     for r in sorted(s["variants"], key=lambda r: (r["scene"], r["model"], r["parameter"])):
@@ -120,14 +129,19 @@ def render(s):
 CAPTIONS = {
     "regularization_convergence": (
         'The figure-6 (cluster, top row) and figure-7 (velocity, bottom row) scenes rerun for several t_c'
-        ' (TC model, solid) and delta (velocity cutoff, dashed). Left: ln(T/T0) against tau, mean over '
-        'seeds, each later line thinner so that curves that coincide show as nested stripes. Middle, top:'
-        ' the fraction of clusters at least a given size at the end (colours and widths as in the ln T '
-        'panel); middle, bottom: the kurtosis of the velocity distribution at two tau against t_c or '
-        "delta (dotted: the Gaussian's 3). Right: the final ln(T/T0) with its standard error over seeds "
-        "against t_c or delta, and (faint, in each model's colour, right axis) the percentage of "
-        'collisions made elastic. A red cross at the foot of a right panel, where present, marks a value '
-        'missing because some seeds collapsed.'
+        ' (TC model, solid) and delta (velocity cutoff, dashed), every variant over the same seeds (the '
+        "scene's own setting, whose ensemble may be larger, over the seeds its variants have). Left: "
+        'ln(T/T0) against tau, mean over seeds, each later line thinner so that curves that coincide show '
+        'as nested stripes. Middle, top: the fraction of clusters at least a given size at the end '
+        '(colours and widths as in the ln T panel); middle, bottom: the kurtosis of the velocity '
+        'distribution against t_c or delta, mean ± standard error over seeds, one panel per tau '
+        "(dotted: the Gaussian's 3, where it is near the points). Where ln T (left) has gone flat before "
+        "the last of these tau, the seeds' clocks have stalled (tau counts collisions inside clusters "
+        'while the gas hardly cools) and the kurtosis there is that of the stalled state. Right: the final ln(T/T0) with its standard error over seeds against t_c or '
+        "delta, and (faint, in each model's colour, right axis) the percentage of collisions made "
+        'elastic. A red cross at the foot of a right panel marks a variant some of whose seeds stopped '
+        'before the end (the legend says how many): its point is the mean of the seeds left. The paired '
+        'differences, seed by seed against the scene\'s own setting, are in regularization_paired.csv.'
     ),
 }
 
