@@ -604,6 +604,10 @@ def test_calibration_scene_replicates_published_points_on_fresh_seeds():
         mine = numbers[(numbers["n"] == n) & (numbers["alpha"] == alpha)]
         assert len(mine) == 6 and (mine["runs"] == S).all() and mine["two_gamma"].nunique() == 6
         row = t[(t["n"] == n) & (t["alpha"] == alpha)].iloc[0]
+        # the scatter is that of full windows (the quoted se is a full window's); every window beside
+        full = mine[(mine["status"] == "ok") & (mine["window_end_reason"] == "depth")]
+        assert row["replicates"] == len(full) and row["replicates_all_windows"] == (mine["status"] == "ok").sum()
+        assert row["sd"] == pytest.approx(full["two_gamma"].std(ddof=1), rel=1e-9)
         np.testing.assert_allclose(row["sd"], mine["two_gamma"].std(ddof=1), rtol=1e-12)
         np.testing.assert_allclose(row["ratio"], row["se_quoted"] / row["sd"], rtol=1e-12)
         assert abs(row["mean"] / (1 - alpha**2) - 0.9) < 0.05  # k_alpha near kinetic theory's 0.9 (uniform start)

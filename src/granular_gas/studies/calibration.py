@@ -130,7 +130,12 @@ def compute(data, ensemble, runs, points, replicates, haff_times, depth, collaps
         log.info("n = %d, alpha = %g: %d replicates of %d seeds, %.1f CPU-s", n, alpha, replicates, S, time.thread_time() - c0)
     reps = pd.DataFrame(rows)
     ok = reps[reps["status"] == "ok"]
-    pts = point_scatter(ok)
+    # the quoted se is a full window's (it ends at its cooling depth); a window that a
+    # collapse or the run's end cuts short is a shorter, noisier estimate: counted, and
+    # the scatter with those windows kept beside (the haff study flags such points)
+    pts = point_scatter(ok[ok["window_end_reason"] == "depth"])
+    every = point_scatter(ok)[["n", "alpha", "sd", "replicates"]]
+    pts = pts.merge(every.rename(columns={"sd": "sd_all_windows", "replicates": "replicates_all_windows"}), on=["n", "alpha"])
     extra = reps.groupby(["n", "alpha"]).agg(
         replicates_run=("replicate", "size"),
         windows_cut_by_run_end=("window_end_reason", lambda r: int((r == "end of runs").sum())),
@@ -147,6 +152,7 @@ def compute(data, ensemble, runs, points, replicates, haff_times, depth, collaps
     model["n_min"], model["n_max"] = int(pts["n"].min()), int(pts["n"].max())
     model["alpha_min"], model["alpha_max"] = float(pts["alpha"].min()), float(pts["alpha"].max())
     table = calibration_ratios(pts, model, **fixed)
+    table["ratio_all_windows"] = table["se_quoted"] / table["sd_all_windows"]
     table["accepted"] = (table["ratio"] >= ACCEPTED[0]) & (table["ratio"] <= ACCEPTED[1])
     return {"calibration": table, "numbers": reps, "model": pd.DataFrame([model_row(model)])}
 
@@ -171,7 +177,8 @@ def summarise(tables):
         "points": [{"n": int(r.n), "alpha": float(r.alpha), "seeds": int(r.seeds), "replicates": int(r.replicates),
                     "ratio": float(r.ratio), "ratio_se": float(r.ratio_se), "ratio_loo": float(r.ratio_loo),
                     "ratio_own_seeds": float(r.ratio_own_seeds), "sd_rel_se": float(r.sd_rel_se),
-                    "cut_by_run_end": int(r.windows_cut_by_run_end)} for r in t.itertuples()],
+                    "cut_by_run_end": int(r.windows_cut_by_run_end), "cut_by_collapse": int(r.windows_cut_by_collapse),
+                    "ratio_all_windows": float(r.ratio_all_windows)} for r in t.itertuples()],
         "in_range": int(t["accepted"].astype(bool).sum()),
         "model": {"c_exponent": float(m["c_exponent"]), "c_exponent_se": float(m["c_exponent_se"]),
                   "n_exponent": float(m["n_exponent"]), "n_exponent_se": float(m["n_exponent_se"]),
@@ -210,6 +217,12 @@ def render(s):
         "fitted to the other points only)"])
     if cut:
         text += f"; {cut} replicate windows ended with the runs (calibration.haff_times too short)"
+    collapsed = [p for p in s["points"] if p["cut_by_collapse"]]
+    if collapsed:
+        worst = min(collapsed, key=lambda p: p["ratio_all_windows"])
+        text += (f". The scatter is that of full windows (ending at their depth), as the quoted se is a full window's; "
+                 f"{sum(p['cut_by_collapse'] for p in collapsed)} replicate windows that a collapse cut short are left out "
+                 f"(with them, {_point(worst)} would read {worst['ratio_all_windows']:.3f})")
     return "\n".join([text + ":", ""] + rows)
 
 

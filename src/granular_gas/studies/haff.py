@@ -255,7 +255,9 @@ def render(s):
               f"Fit window: ln(T0/T) of the ensemble mean from {s['window_depth'][0]:g} to {s['window_depth'][1]:g}, ending before "
               "any collapse onset (engine or stalled clock);",
               f"{s['ok']} of {s['points']} points fitted from {s['runs']} runs, {s['collapsed_runs']} of which collapsed later "
-              f"({s['windows_ended_by_collapse']} windows cut short by one).", "",
+              f"({s['windows_ended_by_collapse']} windows cut short by one" + (
+                  "; a shortened window's quoted se is a full window's, and so too small: the calibration vouches for full windows"
+                  if s["windows_ended_by_collapse"] else "") + ").", "",
               f"For comparison with the paper only, its single slope k of 2γ against 1 − α² through the origin, per n, "
               f"α = {a0:g} … {a1:g} (weights from each point's own seeds; `tables/k_vs_n.csv`):", "",
               md_table([":n", ":k", ":χ²/dof"], [[f"{r['n']:,}", _pm(r["k"], r["k_se"]), f"{r['chi2_per_dof']:.2g}"] for r in s["k_old"]])]
