@@ -231,7 +231,12 @@ def headline(s):
     ratios = [p["ratio"] for p in s["points"]]
     return [("quoted se of 2γ / its scatter over independent replicates",
              f"{min(ratios):.2f}–{max(ratios):.2f} at {len(ratios)} published points ({s['in_range']} in {lo:g}–{hi:g}), "
-             f"{s['replicates']} replicates each", "tables/error_calibration.csv")]
+             f"{s['replicates']} replicates each" + _left_out(s), "tables/error_calibration.csv")]
+
+
+def _left_out(s):
+    cut = sum(p["cut_by_collapse"] + p["cut_by_run_end"] for p in s["points"])
+    return f" ({cut} cut-short windows left out)" if cut else ""
 
 
 # the figures' captions (the report's; rendered with the expanded config by
