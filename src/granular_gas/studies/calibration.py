@@ -220,7 +220,7 @@ def render(s):
     collapsed = [p for p in s["points"] if p["cut_by_collapse"]]
     if collapsed:
         worst = min(collapsed, key=lambda p: p["ratio_all_windows"])
-        text += (f". The scatter is that of full windows (ending at their depth), as the quoted se is a full window's; "
+        text += (f".\nThe scatter is that of full windows (ending at their depth), as the quoted se is a full window's; "
                  f"{sum(p['cut_by_collapse'] for p in collapsed)} replicate windows that a collapse cut short are left out "
                  f"(with them, {_point(worst)} would read {worst['ratio_all_windows']:.3f})")
     return "\n".join([text + ":", ""] + rows)
