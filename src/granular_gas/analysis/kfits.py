@@ -25,7 +25,7 @@ def k_alpha_fit(table, se_column="k_alpha_se", degree=1, by_n=True):
     the group), chi2_per_dof, dof, points; residuals one row per point with
     n, alpha, k_alpha, fitted, residual, pull.
     """
-    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+    t = _usable(table, se_column)
     groups = t.groupby("n") if by_n else [(0, t)]
     rows, res = [], []
     for n, g in groups:
@@ -51,21 +51,38 @@ def k_alpha_fit(table, se_column="k_alpha_se", degree=1, by_n=True):
 # -- (c) does k grow with n? ------------------------------------------------------------
 
 
+def _usable(table, se_column):
+    """The points with a finite k_alpha and a positive, finite error."""
+    return table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+
+
 def _lines_in_n(t, x_of_n, min_n, se_column):
     """Weighted straight lines of k_alpha against x(n): per alpha with at least ``min_n`` distinct n,
     then pooled over those alphas (an intercept per alpha, one common slope, the last coefficient).
-    Yields ``(alpha or "pooled", its rows, the wls fit, x)``; the pooled fit needs three points."""
+    Yields ``(extent, the wls fit, x)``, ``extent`` the row's alpha (or "pooled"), points, n_min
+    and n_max; the pooled fit needs three points."""
+    def extent(alpha, g):
+        return {"alpha": alpha, "points": int(len(g)), "n_min": int(g["n"].min()), "n_max": int(g["n"].max())}
+
     for alpha, g in t.groupby("alpha"):
         if g["n"].nunique() < min_n:
             continue
         x = x_of_n(g["n"].values.astype(float))
-        yield float(alpha), g, wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values), x
+        yield extent(float(alpha), g), wls(np.column_stack([np.ones_like(x), x]), g["k_alpha"].values, g[se_column].values), x
     keep = t[t.groupby("alpha")["n"].transform("nunique") >= min_n]
     if len(keep) >= 3:
         alphas = np.sort(keep["alpha"].unique())
         x = x_of_n(keep["n"].values.astype(float))
         X = np.column_stack([(keep["alpha"].values == a).astype(float) for a in alphas] + [x])
-        yield "pooled", keep, wls(X, keep["k_alpha"].values, keep[se_column].values), x
+        yield extent("pooled", keep), wls(X, keep["k_alpha"].values, keep[se_column].values), x
+
+
+def _slope(f):
+    """The slope (the fit's last coefficient), its error, and that error inflated by
+    sqrt(chi2/dof) where the line is rejected at 5 %."""
+    idx = len(f["beta"]) - 1
+    se = float(math.sqrt(f["cov"][idx, idx]))
+    return float(f["beta"][idx]), se, scaled_se(se, f["chi2_per_dof"], f["dof"])
 
 
 def k_growth(table, se_column="k_alpha_se"):
@@ -76,25 +93,17 @@ def k_growth(table, se_column="k_alpha_se"):
     se * sqrt(chi2/dof) if the straight line is rejected at 5 % else se, ci95_low/high = slope -+ 1.96 slope_se_scaled,
     n_min, n_max, points); pooled a dict with the same keys for the common slope.
     """
-    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
-    rows = []
-
-    def summary(f, idx, extra):
-        s = float(f["beta"][idx])
-        se = float(math.sqrt(f["cov"][idx, idx]))
-        scaled = scaled_se(se, f["chi2_per_dof"], f["dof"])
-        return {**extra, "slope": s, "slope_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
-                "slope_se_scaled": scaled, "ci95_low": s - Z95 * scaled, "ci95_high": s + Z95 * scaled}
-
-    pooled = {}
-    for alpha, g, f, x in _lines_in_n(t, np.log10, 2, se_column):
-        extra = {"alpha": alpha, "points": int(len(g)), "n_min": int(g["n"].min()), "n_max": int(g["n"].max())}
-        if alpha == "pooled":
-            pooled = summary(f, len(f["beta"]) - 1, extra)
+    rows, pooled = [], {}
+    for extent, f, x in _lines_in_n(_usable(table, se_column), np.log10, 2, se_column):
+        s, se, scaled = _slope(f)
+        head = extent if extent["alpha"] == "pooled" else {**extent, "k_at_n_min": float(f["beta"][0] + f["beta"][1] * x.min())}
+        row = {**head, "slope": s, "slope_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
+               "slope_se_scaled": scaled, "ci95_low": s - Z95 * scaled, "ci95_high": s + Z95 * scaled}
+        if extent["alpha"] == "pooled":
+            pooled = row
         else:
-            rows.append(summary(f, 1, {**extra, "k_at_n_min": float(f["beta"][0] + f["beta"][1] * x.min())}))
-    per_alpha = pd.DataFrame(rows)
-    return per_alpha, pooled
+            rows.append(row)
+    return pd.DataFrame(rows), pooled
 
 
 # -- (d) the old single k, for comparison ----------------------------------------------------
@@ -148,26 +157,20 @@ def k_small_n(table, se_column="k_alpha_se", n_ref=N_REF):
     sqrt(chi2/dof) only then), z = d/d_se_scaled; per alpha with at least
     three n (a dof), pooled over those.
     """
-    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
-    rows = []
-
-    def summary(f, idx, extra):
-        d = float(f["beta"][idx])
-        se = float(math.sqrt(f["cov"][idx, idx]))
-        scaled = scaled_se(se, f["chi2_per_dof"], f["dof"])
+    rows, pooled = [], {}
+    for extent, f, _ in _lines_in_n(_usable(table, se_column), lambda n: n_ref / n, 3, se_column):
+        d, se, scaled = _slope(f)
+        pooled_row = extent["alpha"] == "pooled"
+        k_inf = (math.nan, math.nan) if pooled_row else (float(f["beta"][0]), float(math.sqrt(f["cov"][0, 0])))
         rejected = bool(f["dof"] > 0 and f["chi2_per_dof"] * f["dof"] > chi2_quantile95(f["dof"]))
-        return {**extra, "n_ref": int(n_ref), "d": d, "d_se": se, "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"],
-                "rejected": rejected, "d_se_scaled": scaled, "z": d / scaled if scaled > 0 else math.nan}
-
-    pooled = {}
-    for alpha, g, f, _ in _lines_in_n(t, lambda n: n_ref / n, 3, se_column):
-        extra = {"alpha": alpha, "points": int(len(g)), "n_min": int(g["n"].min()), "n_max": int(g["n"].max())}
-        if alpha == "pooled":
-            pooled = summary(f, len(f["beta"]) - 1, {**extra, "k_inf": math.nan, "k_inf_se": math.nan})
+        row = {**extent, "k_inf": k_inf[0], "k_inf_se": k_inf[1], "n_ref": int(n_ref), "d": d, "d_se": se,
+               "chi2_per_dof": f["chi2_per_dof"], "dof": f["dof"], "rejected": rejected, "d_se_scaled": scaled,
+               "z": d / scaled if scaled > 0 else math.nan}
+        if pooled_row:
+            pooled = row
         else:
-            rows.append(summary(f, 1, {**extra, "k_inf": float(f["beta"][0]), "k_inf_se": float(math.sqrt(f["cov"][0, 0]))}))
-    per_alpha = pd.DataFrame(rows)
-    return per_alpha, pooled
+            rows.append(row)
+    return pd.DataFrame(rows), pooled
 
 
 def k_vs_largest(table, se_column="k_alpha_se"):
@@ -179,7 +182,7 @@ def k_vs_largest(table, se_column="k_alpha_se"):
     differences at that n, with its error and chi2_per_dof of their
     agreement (independent: each alpha has its own runs).
     """
-    t = table[np.isfinite(table["k_alpha"]) & np.isfinite(table[se_column]) & (table[se_column] > 0)]
+    t = _usable(table, se_column)
     rows = []
     for alpha, g in t.groupby("alpha"):
         g = g.sort_values("n")
