@@ -40,9 +40,9 @@ def _compile_once(tmp_path_factory):
     lock = run_folder(tmp_path_factory) / "granular-gas-compile.lock"
     with open(lock, "w") as f:
         fcntl.flock(f, fcntl.LOCK_EX)
-        # the package's bytecode too, for the ~80 Python and Snakemake subprocesses
+        # the package's bytecode too, for the tests' many Python and Snakemake subprocesses
         # (and the workflow copies, which copy __pycache__): with PYTHONDONTWRITEBYTECODE
-        # set, as on some CI machines, each would compile every module again (~0.5 s)
+        # set, as on some CI machines, each would compile every module of it again
         compileall.compile_dir(ROOT / "src" / "granular_gas", quiet=1)
         gg.warm_up()
 
@@ -138,6 +138,14 @@ def package_copy(tmp_path, monkeypatch):
     studies.digest.cache_clear()
     yield root
     studies.digest.cache_clear()
+
+
+def step_digests(studies):
+    """{(study, step): digest} of every step of ``studies``, computed afresh (for tests that edit sources)."""
+    from granular_gas import studies as gs
+
+    gs.digest.cache_clear()
+    return {(s, step): gs.digest(s, step) for s in studies for step in ("compute", "summarise", "render", "plot")}
 
 
 @contextlib.contextmanager

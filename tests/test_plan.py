@@ -10,7 +10,7 @@ import granular_gas.config as gc
 import granular_gas.plan as gp
 import granular_gas.studies as gs
 import granular_gas.workflow as gw
-from conftest import ROOT
+from conftest import ROOT, step_digests
 
 
 @pytest.fixture(scope="module")
@@ -123,8 +123,7 @@ def test_a_declaration_belongs_to_no_step_s_digest(package_copy):
     root = package_copy
 
     def digests():
-        gs.digest.cache_clear()
-        return {(s, step): gs.digest(s, step) for s in ("haff", "calibration", "clusters") for step in ("compute", "summarise", "render", "plot")}
+        return step_digests(("haff", "calibration", "clusters"))
 
     before = digests()
     path = root / "studies" / "haff.py"

@@ -14,6 +14,7 @@ from granular_gas.studies import chaos, clusters, cost, haff, k_windows, late, s
 from granular_gas.theory import BETA_STICKY, K_UNIFORM, KURTOSIS_UNIFORM
 from granular_gas.workflow import parse_run_path, run_path
 
+from conftest import step_digests
 from synthetic import haff_runs, run
 
 
@@ -442,8 +443,7 @@ def test_digests_follow_exactly_the_sources_of_each_step(package_copy):
     root = package_copy
 
     def digests():
-        gs.digest.cache_clear()
-        return {(s, step): gs.digest(s, step) for s in ("clusters", "velocity", "haff") for step in ("compute", "summarise", "render", "plot")}
+        return step_digests(("clusters", "velocity", "haff"))
 
     before = digests()
     path = root / "studies" / "clusters.py"
