@@ -1,7 +1,7 @@
 """Small statistics: the log of a sample variance, weighted least squares, a
 chi-squared quantile, and when to inflate an error by sqrt(chi2/dof).  The
 special functions and the quantile are scipy's (imported where used: scipy.special
-takes 0.3 s to load, and the workflow imports this module at every start)."""
+is slow to load, and the workflow imports this module at every start)."""
 
 from __future__ import annotations
 
