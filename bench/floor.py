@@ -27,6 +27,7 @@ Engine time = floor + queue cost.
 import hashlib
 import inspect
 import os
+import re
 import sys
 import tempfile
 import textwrap
@@ -46,12 +47,12 @@ UNRESOLVED = E.UNRESOLVED
 def _recorder_source():
     ev = textwrap.dedent(inspect.getsource(E._events.py_func))
     adv = textwrap.dedent(inspect.getsource(E.advance.py_func))
-    ev = ev.replace("@jit\n", "", 1).replace("def _events(", "def _events_rec(", 1)
+    ev = re.sub(r"^@jit\w*\n", "", ev, count=1, flags=re.M).replace("def _events(", "def _events_rec(", 1)
     ev = ev.replace("n_target, budget, t_stop):", "n_target, budget, t_stop, trace):", 1)
     hook = "        t_now = t\n        merged = False\n"
     assert ev.count(hook) == 1, "the engine's event loop changed: update bench/floor.py"
     ev = ev.replace(hook, hook + "        nrec = trace[0] + 1\n        if nrec < trace.shape[0]:\n            trace[nrec] = s\n            trace[0] = nrec\n", 1)
-    adv = adv.replace("@jit\n", "", 1).replace("def advance(", "def advance_rec(", 1)
+    adv = re.sub(r"^@jit\w*\n", "", adv, count=1, flags=re.M).replace("def advance(", "def advance_rec(", 1)
     adv = adv.replace("n_target, budget):", "n_target, budget, trace):", 1)
     call = "n_target, budget - done, t_stop)"
     assert adv.count(call) == 1, "the engine's advance changed: update bench/floor.py"

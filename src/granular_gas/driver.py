@@ -3,7 +3,8 @@
 The driver owns everything that is not the event loop: the observation
 schedule, when to renormalise, budgets and progress, and what is recorded.
 It calls the kernel :func:`impl.engine.advance` in chunks that end at the
-next observation point, so the kernel itself never records.  The kernel's
+next observation point, so the kernel itself records nothing but the
+run's clock samples (into a buffer emptied after each call).  The kernel's
 arrays and their units are :class:`~.state.KernelState`'s; what a run
 returns is plain numbers and arrays, which :mod:`.output` formats
 (:func:`granular_gas.simulate` does both).  Neither xarray nor pandas is
@@ -48,10 +49,11 @@ INTERRUPT = threading.Event()
 
 # The slow-collapse judgement (granular_gas.collapse) needs the clock
 # (tau, ln T, ln t) whatever a run records, so the run samples it itself:
-# every CLOCK_DTAU tau (at least CLOCK_MIN_COLLISIONS collisions apart, which
-# bounds the kernel calls of small-n runs), keeping every other sample and
-# doubling the spacing each time CLOCK_SAMPLES are full: bounded memory, an
-# even grid however long the run.
+# every CLOCK_DTAU tau (at least CLOCK_MIN_COLLISIONS collisions apart),
+# keeping every other sample and doubling the spacing each time
+# CLOCK_SAMPLES are full: bounded memory, an even grid however long the run.
+# The kernel takes the samples without stopping (a stop per sample cost as
+# much as the events between at n = 1000).
 CLOCK_DTAU = 0.25
 CLOCK_MIN_COLLISIONS = 64
 CLOCK_SAMPLES = 4096
@@ -75,15 +77,43 @@ class ClockSeries:
         self.next = 0  # N of the next one
 
     def sample(self, n_now, state):
+        """A sample of the state as it is now."""
+        self._add(n_now, state.ln_temperature(), state.ln_time(), int(state.es[layout.E_NZERO]))
+
+    def _add(self, n_now, ln_T, ln_t, zero_time):
         if self.count == CLOCK_SAMPLES:
             kept = self.data[0:CLOCK_SAMPLES:2].copy()
             self.count = kept.shape[0]
             self.data[: self.count] = kept
             self.step *= 2
-        self.data[self.count] = (2.0 * n_now / self.n, state.ln_temperature(), state.ln_time(), int(state.es[layout.E_NZERO]))
+        self.data[self.count] = (2.0 * n_now / self.n, ln_T, ln_t, zero_time)
         self.count += 1
         self.last = n_now
         self.next = max(self.count * self.step, n_now + 1)
+
+    def arm(self, state):
+        """Let the kernel take the samples due in its next call itself, as
+        many as fit before the spacing doubles (that one is taken here)."""
+        es = state.es
+        es[layout.E_CLOCK_NEXT] = self.next
+        es[layout.E_CLOCK_STEP] = self.step
+        es[layout.E_CLOCK_LEFT] = min(layout.CLOCK_BUFFER, CLOCK_SAMPLES - self.count)
+        es[layout.E_CLOCK_TAKEN] = 0
+
+    def drain(self, state):
+        """The samples the kernel took (arm() leaves no doubling of the spacing among them)."""
+        taken = int(state.es[layout.E_CLOCK_TAKEN])
+        if taken:
+            got = state.clock_samples[:taken]
+            rows = self.data[self.count : self.count + taken]
+            rows[:, 0] = 2.0 * got[:, layout.CK_N] / self.n
+            rows[:, 1] = got[:, layout.CK_LN_T]
+            rows[:, 2] = got[:, layout.CK_LN_TIME]
+            rows[:, 3] = got[:, layout.CK_NZERO]
+            self.count += taken
+            self.last = int(got[-1, layout.CK_N])
+            self.next = max(self.count * self.step, self.last + 1)
+            state.es[layout.E_CLOCK_TAKEN] = 0
 
     def finish(self, n_now, state):
         """The end of the run, if it is not a sample already (it may lie off the grid)."""
@@ -259,12 +289,14 @@ class Run:
             if self.events >= max_events:
                 self.status = "event_budget"
                 break
-            target = min(points[next_point] if next_point < len(points) else n_end, n_end, self.clock.next)
+            target = min(points[next_point] if next_point < len(points) else n_end, n_end)
             budget = int(min(chunk, max_events - self.events))
             before = int(st.es[layout.E_NCOLL] + st.es[layout.E_NWALL])
+            self.clock.arm(st)
             c0 = time.perf_counter()
             status = st.advance(target, budget)
             elapsed = time.perf_counter() - c0
+            self.clock.drain(st)
             self.events += int(st.es[layout.E_NCOLL] + st.es[layout.E_NWALL]) - before
             if status == layout.ST_BUDGET:
                 if elapsed < 0.5 * CHUNK_SECONDS:

@@ -56,7 +56,7 @@ class KernelState:
         rec, k0 = layout.slot_records(params, x, v)
         del x, v  # before the other arrays: the peak memory is the run's own
         (self.rec, self.tcoll, self.xref, self.cold, self.rows, self.spill, self.qs, self.qf,
-         self.ef, self.es, self.pf, self.pk) = layout.allocate(params, rec, k0, renorm_below)
+         self.ef, self.es, self.pf, self.pk, self.clock_samples) = layout.allocate(params, rec, k0, renorm_below)
         self.k0 = int(self.es[layout.E_K])
         sumv2 = float(self.ef[layout.E_SUMV2])
         self.sumv2_0 = sumv2  # initial sum v_int^2, at exponent k0
@@ -127,7 +127,7 @@ class KernelState:
             before = int(self.es[layout.E_NCOLL] + self.es[layout.E_NWALL])
             status = engine.advance(
                 self.rec, self.tcoll, self.xref, self.cold, self.rows, self.spill, self.qs, self.qf, self.ef, self.es,
-                self.pf, self.pk, n_target, budget,
+                self.pf, self.pk, self.clock_samples, n_target, budget,
             )
             if status != layout.ST_COLD_FULL:
                 return status

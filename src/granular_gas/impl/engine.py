@@ -66,15 +66,16 @@ import math
 import numpy as np
 
 from . import queue as Q
-from .jit import jit, jit_call
+from .jit import jit, jit_call, jit_scalar
 from .layout import (
     C_VHI, C_VL, C_ZFIRST, C_ZFIRST_T, C_ZG, C_ZLAST, C_ZRUN, C_ZSTART,
-    E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLD, E_NCOLL, E_NCUT, E_NMERGE,
+    CK_LN_T, CK_LN_TIME, CK_N, CK_NZERO,
+    E_CLOCK_LEFT, E_CLOCK_NEXT, E_CLOCK_STEP, E_CLOCK_TAKEN, E_COLLAPSE_GRAIN, E_COLLAPSE_N, E_COLLAPSE_T, E_COLLAPSED, E_DELTA, E_K, E_LOSS, E_NCOLD, E_NCOLL, E_NCUT, E_NMERGE,
     E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
     E_T_NOW, E_T_STOP, E_TC,
     H, P_ALPHA, P_BOUNDARY, P_CHECK_PERIOD, P_COLLAPSE_RUN, P_REG, P_RENORM_BELOW, P_WALL_ALPHA,
     REG_CUTOFF, REG_TC, RING,
-    ST_BUDGET, ST_COLD_FULL, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
+    ST_BUDGET, ST_CLOCK, ST_COLD_FULL, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
     T, TL, V, _ST_QUEUE, _ST_REFILL,
 )
 from .prefetch import prefetch_row
@@ -108,16 +109,17 @@ UNRESOLVED = 2.0**-52
 # plain double update (its rounding, below ulp(v), is dropped and the low
 # parts are cleared); tighter pairs take the double-double one.
 TIGHT = 2.0**-12
+LN2 = math.log(2.0)
 
 
-@jit
+@jit_scalar
 def _u(i):
     """An index as unsigned: numba then skips the negative-index wraparound
     (three instructions per array access in the event loop)."""
     return np.uint64(i)
 
 
-@jit
+@jit_scalar
 def _two_sum(a, b):
     """``(s, e)`` with ``s = fl(a + b)`` and ``s + e == a + b`` exactly (Knuth)."""
     s = a + b
@@ -125,20 +127,20 @@ def _two_sum(a, b):
     return s, (a - (s - bp)) + (b - bp)
 
 
-@jit
+@jit_scalar
 def _dd_add(hi, lo, x):
     """The double-double ``hi + lo`` plus the double ``x``, normalised; scalars only."""
     s, e = _two_sum(hi, x)
     return _two_sum(s, e + lo)
 
 
-@jit
+@jit_scalar
 def _low(vl, vhi, v):
     """A grain's low part ``vl``, if its velocity is still ``vhi`` (else 0); scalars only."""
     return vl if vhi == v else 0.0
 
 
-@jit
+@jit_scalar
 def _run_speed(g, zlast_a, tl_a, zg_a, zlast_b, tl_b, zg_b):
     """The closing speed at the start of the zero-time run that a collision
     at closing speed ``g`` continues (``g`` if it starts one); scalars only."""
@@ -150,7 +152,7 @@ def _run_speed(g, zlast_a, tl_a, zg_a, zlast_b, tl_b, zg_b):
     return zg
 
 
-@jit
+@jit_scalar
 def _merged_speed(c_hi, c_lo, zg):
     """The common velocity of a pair merged in a collapse; scalars only.
 
@@ -223,7 +225,18 @@ def _flush(npend, pend_slot, pend_row, rows, spill, nspill):
     return nspill, overflow
 
 
-@jit
+@jit_scalar
+def _ln_clock(sumv2, n, k, origin_hi, origin_lo, t):
+    """``(ln T, ln t)`` in physical units from the internal sum of v**2 of ``n``
+    grains, the exponent ``k`` and the clock ``t`` relative to the origin;
+    the same operations as ``KernelState.ln_temperature`` and ``ln_time``."""
+    ln_temp = math.log(sumv2 / n) - 2.0 * k * LN2 if sumv2 > 0.0 else -np.inf
+    ta = origin_hi + (origin_lo + t)
+    ln_time = math.log(ta) + k * LN2 if ta > 0.0 else -np.inf
+    return ln_temp, ln_time
+
+
+@jit_scalar
 def gap_time(t, h, g):
     """Time at which a gap ``h`` (at time ``t``) closing at speed ``g`` is used up; scalars only.
 
@@ -373,26 +386,33 @@ def _any_nan_time(rec):
 
 
 @jit
-def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget):
+def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples, n_target, budget):
     """Process events until one of the stop conditions; return a status code.
 
     Stops before the event that would pass ``ef[E_T_STOP]`` (internal time
     relative to the origin; moved with it and scaled by renormalisation, so
     the run does not depend on how it is cut into calls), after the collision that makes
     ``N == n_target``, after ``budget`` events, at a newly detected collapse,
+    at a clock sample due when ``samples`` may take no more (see below),
     when no event is left, when the temperature needs renormalising, or at a
     non-finite state.  Every loop inside is bounded: the event loop by the
     budget, the bucket scan by the year, and the queue services (which
     guarantee an event after a rebuild) by ``IDLE_SERVICES`` in a row
     without an event.  All state lives in the arrays, so a later call resumes
     exactly where this one stopped.
+
+    Clock samples: when N reaches ``es[E_CLOCK_NEXT]`` the state (N, sum of
+    v**2, clock, origin, zero-time count) goes into the next row of
+    ``samples`` (``es[E_CLOCK_TAKEN]`` of them so far), ``E_CLOCK_NEXT``
+    moves on by ``es[E_CLOCK_STEP]``, up to ``es[E_CLOCK_LEFT]`` samples: the
+    state a stop at that N would have shown.
     """
     done = 0
     idle = 0
     t_stop = ef[E_T_STOP]
     while True:
         before = es[E_NCOLL] + es[E_NWALL]
-        status = _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget - done, t_stop)
+        status = _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples, n_target, budget - done, t_stop)
         step = es[E_NCOLL] + es[E_NWALL] - before
         done += step
         idle = 0 if step > 0 else idle + 1
@@ -422,8 +442,8 @@ def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
                 return ST_NONFINITE  # the year's sweep met a nan time
 
 
-@jit
-def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_target, budget, t_stop):
+@jit_call
+def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples, n_target, budget, t_stop):
     """The event loop proper, written as one function on purpose.
 
     numba reference-counts arrays passed into inlined helpers, and its pruning
@@ -463,6 +483,11 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
     r_count = es[E_R_COUNT]
     ncold = es[E_NCOLD]
     cold_cap = cold.shape[0]
+    clock_next = es[E_CLOCK_NEXT]
+    clock_step = es[E_CLOCK_STEP]
+    clock_left = es[E_CLOCK_LEFT]
+    clock_taken = es[E_CLOCK_TAKEN]
+    k_exp = es[E_K]
     cur = qs[Q.Q_CUR]
     year_end = qs[Q.Q_YEAR_END]
     nspill = qs[Q.Q_NSPILL]
@@ -481,6 +506,18 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
 
     status = ST_BUDGET
     for _ in range(budget):
+        if ncoll >= clock_next:
+            if clock_left == 0:
+                status = ST_CLOCK
+                break
+            ln_temp, ln_time = _ln_clock(sumv2, n, k_exp, ef[E_ORIGIN_HI], ef[E_ORIGIN_LO], t_now)
+            samples[_u(clock_taken), CK_N] = ncoll
+            samples[_u(clock_taken), CK_LN_T] = ln_temp
+            samples[_u(clock_taken), CK_LN_TIME] = ln_time
+            samples[_u(clock_taken), CK_NZERO] = nzero
+            clock_taken += 1
+            clock_left -= 1
+            clock_next += clock_step
         if ncoll >= n_target:
             status = ST_TARGET
             break
@@ -885,6 +922,9 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, n_targe
     es[E_NZERO_AFTER] = nzero_after
     es[E_R_COUNT] = r_count
     es[E_NCOLD] = ncold
+    es[E_CLOCK_NEXT] = clock_next
+    es[E_CLOCK_LEFT] = clock_left
+    es[E_CLOCK_TAKEN] = clock_taken
     qs[Q.Q_CUR] = cur
     qs[Q.Q_YEAR_END] = year_end
     qs[Q.Q_NSPILL] = nspill

@@ -152,21 +152,37 @@ def jit(func):
     """Compile a kernel with the project's flags.
 
     ``inline="always"``: numba inlines a kernel (at its IR level) into every
-    compiled caller, which for the small hot helpers removes the call and,
-    with it, the atomic reference counting of every array argument, which
-    otherwise costs more than the helper's own work inside the event loop.
-    Called from Python, a kernel is an ordinary compiled function.
+    compiled caller, which for the small hot helpers that take arrays removes
+    the call and, with it, the atomic reference counting of every array
+    argument, which otherwise costs more than the helper's own work inside
+    the event loop.  It is dear in compile time (each call site gets a copy
+    of the helper's IR, typed again): helpers of scalars take
+    :func:`jit_scalar`.  Called from Python, a kernel is an ordinary
+    compiled function.
     """
     return _cached(numba.njit(inline="always", **_OPTIONS)(func))
 
 
+def jit_scalar(func):
+    """Compile a helper that takes and returns scalars only.
+
+    Compiled once as a function of its own, which LLVM inlines into its
+    callers' machine code: the same code as numba's inlining without its
+    compile cost (``_u`` alone has about a hundred call sites in the event
+    loop), and scalars carry no reference counts to lose.
+    """
+    return _cached(numba.njit(**_OPTIONS)(func))
+
+
 def jit_call(func):
-    """Compile a branch of the event loop as a real call (``inline="never"``).
+    """Compile a branch of the event loop, or the loop itself, as a real call (``inline="never"``).
 
     For branches taken rarely (the tight-pair and wall updates) or about once
     per bucket (flushing the pending entries): kept out of the loop, they
     leave the common path's code and registers alone.  Scalar arguments cost
     no reference counting; an array argument (``_flush``'s) costs it once
-    per call, not once per event.
+    per call, not once per event.  The event loop (``engine._events``) is
+    one too: inlined into ``advance`` it would save one call per chunk of
+    events, at a compile cost.
     """
     return _cached(numba.njit(inline="never", **_OPTIONS)(func))

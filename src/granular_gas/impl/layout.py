@@ -89,7 +89,21 @@ E_NZERO_AFTER = 10  # zero-time collisions after the collapse onset
 E_SHIFTS = 11  # moves of the clock's origin
 E_NMERGE = 12  # inelastic collisions after which the pair's velocities are equal
 E_NCOLD = 13  # rows of ``cold`` in use (row 0, the defaults, included)
-E_NINT = 14
+E_CLOCK_NEXT = 14  # N of the kernel's next clock sample (see the clock buffer below)
+E_CLOCK_STEP = 15  # collisions between clock samples
+E_CLOCK_LEFT = 16  # samples the buffer may still take in this call; at 0 a due sample stops the kernel (ST_CLOCK)
+E_CLOCK_TAKEN = 17  # samples in the buffer
+E_NINT = 18
+
+# -- the clock samples the kernel takes itself, ``clock[j]`` --------------------------
+# (for the driver's ClockSeries: at small n a sample every few hundred events,
+# each a return to Python, would cost as much as the events)
+CK_N = 0  # collisions N at the sample
+CK_LN_T = 1  # ln T, physical units (as KernelState.ln_temperature)
+CK_LN_TIME = 2  # ln t, physical time (as KernelState.ln_time)
+CK_NZERO = 3  # zero-time collisions so far
+CK_NCOL = 4
+CLOCK_BUFFER = 256  # samples per kernel call at most
 
 # -- status codes returned by engine.advance() --------------------------------------
 ST_TARGET = 0  # N reached n_target
@@ -103,6 +117,7 @@ ST_STUCK = 7  # the queue found no event repeatedly although some are pending (a
 _ST_QUEUE = 8  # internal: the queue needs a compiled call (see queue.service)
 _ST_REFILL = 9  # internal: the queue's spill list is full (see queue.refill)
 ST_COLD_FULL = 10  # the cold record may be too small for the next event: grow it (grow_cold) and go on
+ST_CLOCK = 11  # a clock sample is due and the buffer may take no more: take it outside and go on
 
 # -- the calendar queue (see queue.py) ------------------------------------------------
 ROW = 16  # int32 per bucket row: a count and 15 entries, one cache line
@@ -161,6 +176,7 @@ class Arrays(NamedTuple):
     es: np.ndarray  # (E_NINT,) int64
     pf: np.ndarray  # (P_NFLOAT,) float64
     pk: np.ndarray  # (P_NINT,) int64
+    clock_samples: np.ndarray  # (CLOCK_BUFFER, CK_NCOL) float64
 
 
 def slot_records(params, x, v):
@@ -221,13 +237,15 @@ def allocate(params, rec, k0, renorm_below):
     es = np.zeros(E_NINT, dtype=np.int64)
     es[E_K] = k0
     es[E_NCOLD] = 1  # row 0: the defaults
+    es[E_CLOCK_NEXT] = np.iinfo(np.int64).max  # no clock samples unless the caller asks for them
     with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
         ef[E_SUMV2] = sum_squares(rec[:n, V])
     ef[E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
     # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
     ef[E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
     ef[E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
-    return Arrays(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk)
+    clock_samples = np.zeros((CLOCK_BUFFER, CK_NCOL))
+    return Arrays(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, clock_samples)
 
 
 def grow_cold(cold, n):
