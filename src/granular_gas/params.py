@@ -255,5 +255,11 @@ class RunParameters:
 
     def digest(self):
         """A short hash of every resolved parameter (and the initial arrays)."""
-        text = json.dumps(self.as_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return parameters_digest(self.as_dict())
+
+
+def parameters_digest(resolved):
+    """The short hash :meth:`RunParameters.digest` gives, of a dict of resolved
+    parameters as :meth:`RunParameters.as_dict` returns them."""
+    text = json.dumps(resolved, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
