@@ -3,15 +3,17 @@ for the studies' unit tests (no simulation)."""
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import xarray as xr
 
+from granular_gas.output import parameter_attributes
+from granular_gas.params import RunParameters
+
 
 def run(seed, n=1000, alpha=0.9, tau=None, ln_T=None, t=None, init="uniform", boundary="walls", regularization="none",
-        t_c=None, collapse_tau=None, collapse_t=None, regularized_fraction=0.0, **data):
-    """A run Dataset with the attributes the studies read; ``data``: extra variables (name -> (dims, values[, coords]))."""
+        t_c=None, delta=None, collapse_tau=None, collapse_t=None, regularized_fraction=0.0, **data):
+    """A run Dataset with the attributes the studies read (every parameter, as a run file holds them);
+    ``data``: extra variables (name -> (dims, values[, coords]))."""
     coords, data_vars = {}, {}
     if tau is not None:
         tau = np.asarray(tau, float)
@@ -28,11 +30,11 @@ def run(seed, n=1000, alpha=0.9, tau=None, ln_T=None, t=None, init="uniform", bo
             data_vars[name] = spec
     ds = xr.Dataset(data_vars, coords=coords)
     collapsed = collapse_tau is not None
+    params = RunParameters(n=n, length=float(n), alpha=alpha, boundary=boundary, init=init, regularization=regularization,
+                           t_c=t_c, delta=delta, tau_end=float(tau[-1]) if tau is not None else 0.0, seed=seed)
+    ds.attrs.update(parameter_attributes(params.as_dict()))
     ds.attrs.update({
-        "n": n, "length": float(n), "alpha": alpha, "wall_alpha": alpha, "boundary": boundary, "init": init, "v_max": 1.0,
-        "regularization": regularization, "t_c": t_c if t_c is not None else "none", "delta": "none",
-        "tau_end": float(tau[-1]) if tau is not None else 0.0, "seed": seed,
-        "parameters_json": json.dumps({"n": n, "alpha": alpha, "seed": seed}),
+        "parameters_hash": params.digest(),
         "status": "collapsed" if collapsed else "tau_end", "final_tau": float(tau[-1]) if tau is not None else 0.0,
         "final_ln_T": float(ln_T[-1]) if ln_T is not None else 0.0, "final_t": float(t[-1]) if tau is not None else 0.0,
         "final_ln_t": float(np.log(t[-1])) if tau is not None else 0.0,

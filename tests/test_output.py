@@ -1,10 +1,10 @@
 """Self-describing, atomic netCDF output and the command line."""
 
-import json
 import os
 import re
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -12,6 +12,7 @@ import xarray as xr
 
 import granular_gas as gg
 from conftest import assert_decoded_equal
+from granular_gas.driver import RunStoppedEarly
 
 
 @pytest.fixture(scope="module")
@@ -29,13 +30,70 @@ def test_every_variable_has_units_and_long_name(run):
 
 def test_global_attributes_describe_the_run(run):
     a = run.attrs
-    for key in ("Conventions", "title", "source", "history", "parameters_hash", "parameters_json", "seed", "status",
+    for key in ("Conventions", "title", "source", "history", "parameters_hash", "seed", "status",
                 "collisions", "wall_hits", "wall_time_s", "cpu_time_s", "collisions_per_second", "zero_time_collisions",
                 "tc_elastic_collisions", "cutoff_elastic_collisions", "collapse_detected", "code_digest"):
         assert key in a, key
-    params = json.loads(a["parameters_json"])
-    assert params["alpha"] == 0.9 and params["wall_alpha"] == 0.9 and params["n"] == 200
-    assert a["parameters_hash"] == gg.RunParameters(**{k: v for k, v in params.items() if k not in ("x0", "v0")}).digest()
+    assert a["alpha"] == 0.9 and a["wall_alpha"] == 0.9 and a["n"] == 200 and a["regularization"] == "none"
+    # a parameter that is None has no attribute: t_c is no string "none" beside regularization "none"
+    assert not {"t_c", "delta", "t_end", "max_events", "wall_time", "x0", "v0"} & set(a)
+    assert a["parameters_hash"] == gg.RunParameters(
+        n=200, length=200.0, alpha=0.9, tau_end=10, record_tau=np.arange(0, 10.5, 0.5), snapshot_tau=[5, 10],
+        histogram_tau=[0, 10], moments_tau=[0, 10], final_state=True, seed=2).digest()
+
+
+# Runs whose parameters, between them, give every parameter a value (test below): a
+# parameter the run file loses, or returns with another type, fails the round trip.
+ROUND_TRIP = {
+    "walls, no regularisation, every record": dict(
+        n=20, length=20.0, alpha=0.9, tau_end=2, record_tau=[0, 1, 2], snapshot_tau=[2], histogram_tau=[0, 2],
+        histogram_bins=10, histogram_range=3.0, moments_tau=[1, 2], final_state=True, seed=7),
+    "ring, TC model, largest seed": dict(
+        n=30, length=15.0, alpha=0.5, boundary="periodic", init="gaussian", regularization="tc", t_c=1e-6,
+        tau_end=3.0, max_events=10**6, wall_time=1e6, on_collapse="continue", snapshot_tau=[1.5], seed=2**63 - 1),
+    "walls, cutoff, ended by time": dict(
+        n=12, length=7.5, alpha=0.8, wall_alpha=0.5, v_max=2.0, regularization="cutoff", delta=1e-3, t_end=3.0,
+        collapse_run=50, record_tau=[0.25], seed=0),
+    "explicit initial state": dict(
+        x0=[1.0, 2.0, 3.0], v0=[0.5, -0.5, 0.125], length=4.0, alpha=0.7, t_end=10.0, record_tau=[0, 1], final_state=True),
+}
+
+
+def test_the_round_trip_runs_give_every_parameter_a_value():
+    import dataclasses
+
+    given = {k for kw in ROUND_TRIP.values() for k, v in gg.RunParameters(**kw).as_dict().items() if v not in (None, [])}
+    assert given == {f.name for f in dataclasses.fields(gg.RunParameters)}
+
+
+@pytest.mark.parametrize("name", ROUND_TRIP)
+def test_a_run_file_gives_back_the_resolved_parameters(name, tmp_path):
+    from granular_gas.output import parameters_from_attributes
+    from granular_gas.params import parameters_digest
+
+    params = gg.RunParameters(**ROUND_TRIP[name])
+    path = tmp_path / "run.nc"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RunStoppedEarly)  # a short run may miss a record: not what is tested here
+        gg.write_netcdf(gg.simulate(**ROUND_TRIP[name]), path)
+    ds = gg.open_run(path)
+    rebuilt = parameters_from_attributes(ds.attrs)
+    expected = params.as_dict()
+    assert rebuilt == expected
+    # == takes 1 for 1.0 and for True: the types come back too (the hash tells them apart)
+    assert {k: type(v) for k, v in rebuilt.items()} == {k: type(v) for k, v in expected.items()}
+    assert parameters_digest(rebuilt) == ds.attrs["parameters_hash"] == params.digest()
+    for key, value in expected.items():
+        assert (key in ds.attrs) == (value is not None), key  # None: no attribute
+
+
+def test_attributes_without_a_parameter_are_refused():
+    from granular_gas.output import parameter_attributes, parameters_from_attributes
+
+    attrs = parameter_attributes(gg.RunParameters(n=10, tau_end=1).as_dict())
+    del attrs["alpha"]
+    with pytest.raises(ValueError, match="no parameter 'alpha'"):
+        parameters_from_attributes(attrs)
 
 
 def test_observables_are_consistent(run):

@@ -62,12 +62,16 @@ def test_show_prints_the_files_parameters_status_and_metrics(runs, name):
     assert proc.returncode == 0, proc.stderr
     a = attributes(runs[name])
     r = rows(proc.stdout)
-    params = json.loads(a["parameters_json"])
     for key in ("n", "length", "alpha", "seed", "tau_end"):
-        assert numbers(r[key]) == [pytest.approx(params[key], rel=1e-6)], key
-    grid = params["record_tau"]  # a short grid in full, a long one as its size and ends
+        assert numbers(r[key]) == [pytest.approx(a[key], rel=1e-6)], key
+    grid = json.loads(a["record_tau"])  # a short grid in full, a long one as its size and ends
     assert numbers(r["record_tau"]) == (grid if len(grid) <= 6 else [len(grid), grid[0], grid[-1]])
-    assert r["regularization"] == params["regularization"] == "none"
+    assert r["regularization"] == a["regularization"] == "none"
+    # a parameter that is None has no attribute, and is shown as none
+    for key in ("t_c", "delta", "t_end", "max_events", "wall_time", "x0", "v0"):
+        assert key not in a and r[key] == "none", key
+    assert r["final_state"] == "no" and a["final_state"] == 0
+    assert r["missing records"] == a.get("missing_records", "none")
     assert r["status"] == f"{a['status']}: {a['status_message']}"
     events, collisions, walls = numbers(r["events"])
     assert (events, collisions, walls) == (a["events"], a["collisions"], a["wall_hits"])

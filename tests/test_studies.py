@@ -224,12 +224,12 @@ def _late_runs(alpha, beta, seeds, delta=1e-2, n=20000, s_end=1e4, mass_exponent
         g_final, v_final = state(s_end)
         x_final = np.concatenate([[0.0], np.cumsum(g_final[:-1])])
         snaps = [state(v) for v in snap_tau]
-        r = run(k, n=n, alpha=alpha, boundary="periodic", regularization="cutoff", tau=tau, ln_T=ln_T, t=s / omega0,
+        r = run(k, n=n, alpha=alpha, boundary="periodic", regularization="cutoff", delta=delta, tau=tau, ln_T=ln_T, t=s / omega0,
                 gap=(("snapshot_tau", "pair"), np.stack([g for g, _ in snaps])), v=(("snapshot_tau", "grain"), np.stack([v for _, v in snaps])),
                 snapshot_tau_coord=("snapshot_tau", snap_tau), x_final=("grain", x_final), v_final=("grain", v_final),
                 zero_time_collisions=("tau", np.zeros(s.size, int)))
         r.attrs.update({"status": "t_end", "final_t": s_end / omega0, "final_ln_T": math.log(1 / 3) - b * math.log(s_end),
-                        "final_tau": s_end, "delta": delta})
+                        "final_tau": s_end})
         out.append(r)
     return out
 

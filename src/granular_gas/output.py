@@ -2,7 +2,9 @@
 
 Every variable carries ``units`` and ``long_name`` (reduced units: ``"1"``
 with the reduction in ``long_name``); global attributes carry the resolved
-parameters, their hash, the package version and the engine's metrics.
+parameters (one attribute each, absent where a parameter is None: written by
+:func:`parameter_attributes`, read back by :func:`parameters_from_attributes`),
+their hash, the package version and the engine's metrics.
 :func:`describe` only formats: every number comes computed in the result.
 Writing and reading the files is :mod:`.runfile`'s (its names are
 re-exported here).
@@ -10,17 +12,20 @@ re-exported here).
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import json
 
 import numpy as np
 import xarray as xr
 
+from .params import RunParameters, parameters_digest
 from .provenance import __version__, code_digest, command_line, software_versions
 from .runfile import CorruptFileError, MissingFileError, content_digest, open_run, write_netcdf
 
 # the run files' names, importable from here as before runfile.py held them
-__all__ = ["describe", "write_netcdf", "open_run", "content_digest", "CorruptFileError", "MissingFileError"]
+__all__ = ["describe", "parameter_attributes", "parameters_from_attributes",
+           "write_netcdf", "open_run", "content_digest", "CorruptFileError", "MissingFileError"]
 
 UNIT_NOTE = "reduced units: grain mass 1, lengths in units of the line length's unit, velocities in units of v_max's unit"
 
@@ -29,15 +34,49 @@ def _var(dims, data, long_name, units="1", **extra):
     return (dims, np.asarray(data), {"long_name": long_name, "units": units, **extra})
 
 
-def _attr(value):
-    """A netCDF-storable attribute value."""
-    if value is None:
-        return "none"
-    if isinstance(value, bool):
-        return int(value)
-    if isinstance(value, (list, tuple)):
-        return json.dumps(list(value))
-    return value
+def parameter_attributes(resolved):
+    """The resolved parameters (a dict as :meth:`RunParameters.as_dict` gives)
+    as global attributes, one per parameter: a parameter that is None has no
+    attribute, a flag is 0 or 1, a tau grid is JSON text (netCDF holds no empty
+    list, and reads a one-element list back as a number).
+    :func:`parameters_from_attributes` reads them back."""
+    attrs = {}
+    for key, value in resolved.items():
+        if value is None:
+            continue
+        if isinstance(value, bool):
+            value = int(value)
+        elif isinstance(value, (list, tuple)):
+            value = json.dumps(list(value))
+        attrs[key] = value
+    return attrs
+
+
+def parameters_from_attributes(attrs):
+    """The resolved parameters of a run from its global attributes: the dict
+    :meth:`RunParameters.as_dict` gave when it was written (flags as bools,
+    grids as lists, None where the attribute is absent), so that
+    :func:`~.params.parameters_digest` of it is the file's ``parameters_hash``.
+
+    Raises ValueError naming the first parameter that cannot be None and has no attribute.
+    """
+    resolved = {}
+    for field in dataclasses.fields(RunParameters):
+        name, default = field.name, field.default
+        if name not in attrs:
+            if default is not None:
+                raise ValueError(f"the attributes hold no parameter {name!r} (not those of a run of granular-gas simulate)")
+            resolved[name] = None
+            continue
+        value = attrs[name]
+        if isinstance(default, tuple):
+            value = json.loads(value) if isinstance(value, str) else np.atleast_1d(value).tolist()
+        elif isinstance(default, bool):
+            value = bool(value)
+        elif isinstance(value, np.generic):
+            value = value.item()  # netCDF gives numpy scalars; the dict holds Python's int, float, str
+        resolved[name] = value
+    return resolved
 
 
 def describe(result):
@@ -101,8 +140,7 @@ def describe(result):
 
 
 def _global_attributes(r):
-    p = r.params
-    resolved = p.as_dict()  # hashes x0 and v0: computed once, used twice below
+    resolved = r.params.as_dict()  # hashes x0 and v0: computed once, used twice below
     attrs = {
         "Conventions": "CF-1.10",
         "title": "Free cooling of a one-dimensional granular gas (event-driven simulation)",
@@ -112,8 +150,7 @@ def _global_attributes(r):
         "software": software_versions(),
         "units_note": UNIT_NOTE,
         "temperature_convention": "T = <v^2> (twice the kinetic energy per grain); Haff: T = T0 exp(-2 gamma tau)",
-        "parameters_hash": p.digest(),
-        "parameters_json": json.dumps(resolved, sort_keys=True),
+        "parameters_hash": parameters_digest(resolved),
         "status": r.status,
         "status_message": r.status_message,
         "collisions": r.collisions,
@@ -155,7 +192,6 @@ def _global_attributes(r):
             "zero_time_after_collapse": c["zero_time_after"],
             "zero_time_fraction_after_collapse": c["zero_time_fraction_after"],
         })
-    for key, value in resolved.items():
-        attrs[key] = _attr(value)
+    attrs.update(parameter_attributes(resolved))
     attrs["missing_records"] = "; ".join(r.missing_records) if r.missing_records else "none"
     return attrs

@@ -9,10 +9,11 @@ file's ``units_note``).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import warnings
+
+from .output import parameters_from_attributes
 
 # the parameters in the order a person reads them; any others follow, sorted
 PARAMETER_ORDER = (
@@ -49,10 +50,14 @@ def load(path):
             raise NotARunFile(f"{path!r} is not a readable run file of granular-gas: {err.reason}") from None
         except OSError as err:
             raise NotARunFile(f"{path!r} cannot be read: {err.strerror or err}") from None
-    missing = [key for key in ("status", "parameters_json", "final_tau") if key not in ds.attrs]
+    missing = [key for key in ("status", "parameters_hash", "final_tau") if key not in ds.attrs]
     if missing:
         raise NotARunFile(f"{path!r} is not a run file of granular-gas simulate: it has no {' or '.join(missing)} attribute "
                           f"(a file of another kind: {ds.attrs.get('title', 'no title')!r})")
+    try:
+        parameters_from_attributes(ds.attrs)
+    except ValueError as err:
+        raise NotARunFile(f"{path!r} is not a run file of granular-gas simulate: {err}") from None
     return ds, [str(w.message) for w in caught if issubclass(w.category, RenamedVariablesWarning)]
 
 
@@ -128,7 +133,7 @@ def _recorded(ds):
 def summary(ds, path):
     """The lines ``granular-gas show`` prints for the run Dataset ``ds`` read from ``path``."""
     a = ds.attrs
-    params = json.loads(a["parameters_json"])
+    params = parameters_from_attributes(a)
     order = [k for k in PARAMETER_ORDER if k in params] + sorted(set(params) - set(PARAMETER_ORDER))
     lines = [f"{path}: {a.get('title', 'a granular-gas run')}",
              _row("written", f"{a.get('history', 'unknown')} ({a.get('source', 'granular-gas')}, code {a.get('code_digest', 'unknown')})", 0),

@@ -38,7 +38,8 @@ def pooled_histograms(runs):
         },
     )
     for key in ("n", "length", "alpha", "boundary", "init", "regularization", "t_c", "delta"):
-        ds.attrs[key] = runs[0].attrs[key]
+        if key in runs[0].attrs:  # t_c and delta are absent unless their regularisation is on
+            ds.attrs[key] = runs[0].attrs[key]
     ds.attrs["regularized_fraction_mean"] = float(np.mean([r.attrs["regularized_fraction"] for r in runs]))
     return ds
 

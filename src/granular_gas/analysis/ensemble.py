@@ -7,7 +7,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from ..output import open_run
+from ..output import open_run, parameter_attributes, parameters_from_attributes
 from .collapse import slow_onset
 
 
@@ -77,8 +77,9 @@ def temperature_series(paths):
         "title": "Temperature series of one (n, alpha) of a granular gas over its seeds",
         "history": "granular_gas.analysis.ensemble.temperature_series of the runs in the attribute 'runs'",
     })
-    for key in ("n", "length", "alpha", "wall_alpha", "boundary", "init", "regularization", "t_c", "delta", "tau_end"):
-        ds.attrs[key] = ref.attrs[key]
-    ds.attrs["parameters_json"] = ref.attrs["parameters_json"]
+    # the runs' parameters, as a run file holds them, but for the seed (a coordinate here)
+    params = parameters_from_attributes(ref.attrs)
+    del params["seed"]
+    ds.attrs.update(parameter_attributes(params))
     ds.attrs["runs"] = json.dumps([str(p) for p in paths])
     return ds

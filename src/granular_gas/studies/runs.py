@@ -23,8 +23,8 @@ def run_row(r):
     collapse_tau, collapse_ln_t = min(onsets) if onsets else (np.nan, np.nan)
     return {
         "seed": int(a["seed"]), "n": int(a["n"]), "length": float(a["length"]), "alpha": float(a["alpha"]),
-        "regularization": a["regularization"], "t_c": float(a["t_c"]) if a["t_c"] != "none" else np.nan,
-        "delta": float(a["delta"]) if a["delta"] != "none" else np.nan,
+        # t_c and delta are absent unless their regularisation is on
+        "regularization": a["regularization"], "t_c": float(a.get("t_c", np.nan)), "delta": float(a.get("delta", np.nan)),
         "regularized_fraction": float(a["regularized_fraction"]), "status": a["status"],
         "snapshot_tau": tau, "snapshot_ln_t": ln_t,
         "collapse_tau": collapse_tau, "collapse_ln_t": collapse_ln_t,
