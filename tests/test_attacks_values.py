@@ -54,7 +54,7 @@ def test_grid_values_on_one_collision_are_refused(grid):
 def test_grid_values_one_collision_apart_are_all_recorded():
     ds = gg.simulate(n=10, tau_end=1, record_tau=[0, 0.2, 0.4, 1], on_collapse="continue")
     assert ds["tau"].values.tolist() == [0, 0.2, 0.4, 1]
-    assert ds.attrs["missing_records"] == "none"
+    assert "missing_records" not in ds.attrs  # nothing asked for was missed
 
 
 def test_a_single_grain_records_tau_0_and_lists_what_it_cannot_reach():

@@ -30,7 +30,7 @@ def test_the_readme_python_example_reaches_its_tau_without_a_collapse(tmp_path, 
         warnings.simplefilter("error", RunStoppedEarly)
         exec(compile(code, "README.md", "exec"), scope)
     ds = scope["ds"]
-    assert ds.attrs["status"] == "tau_end" and ds.attrs["missing_records"] == "none"
+    assert ds.attrs["status"] == "tau_end" and "missing_records" not in ds.attrs
     assert ds.attrs["slow_collapse_detected"] == 0 and ds.attrs["collapse_detected"] == 0
     assert (tmp_path / "run.nc").exists()
 

@@ -36,7 +36,7 @@ def test_global_attributes_describe_the_run(run):
         assert key in a, key
     assert a["alpha"] == 0.9 and a["wall_alpha"] == 0.9 and a["n"] == 200 and a["regularization"] == "none"
     # a parameter that is None has no attribute: t_c is no string "none" beside regularization "none"
-    assert not {"t_c", "delta", "t_end", "max_events", "wall_time", "x0", "v0"} & set(a)
+    assert not {"t_c", "delta", "t_end", "max_events", "wall_time", "x0", "v0", "missing_records"} & set(a)
     assert a["parameters_hash"] == gg.RunParameters(
         n=200, length=200.0, alpha=0.9, tau_end=10, record_tau=np.arange(0, 10.5, 0.5), snapshot_tau=[5, 10],
         histogram_tau=[0, 10], moments_tau=[0, 10], final_state=True, seed=2).digest()

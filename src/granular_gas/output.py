@@ -193,5 +193,6 @@ def _global_attributes(r):
             "zero_time_fraction_after_collapse": c["zero_time_fraction_after"],
         })
     attrs.update(parameter_attributes(resolved))
-    attrs["missing_records"] = "; ".join(r.missing_records) if r.missing_records else "none"
+    if r.missing_records:  # absent where every record asked for was reached
+        attrs["missing_records"] = "; ".join(r.missing_records)
     return attrs

@@ -161,7 +161,8 @@ def summary(ds, path):
     if "momentum_drift_max" in a:
         metrics.append(("momentum drift", f"{float(a['momentum_drift_max']):.3g} (max; com velocity removed {_number(float(a['com_velocity_removed']))})"))
     lines += [_row(label, text) for label, text in metrics if text is not None]
-    lines += [_row("recorded", _recorded(ds), 0), _row("missing records", a.get("missing_records", "none"), 0)]
+    missing = a.get("missing_records", "none")  # absent where every record asked for was reached
+    lines += [_row("recorded", _recorded(ds), 0), _row("missing records", missing, 0)]
     return lines
 
 
