@@ -9,10 +9,11 @@ file's ``units_note``).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import warnings
+
+from .output import parameters_from_attributes
 
 # the parameters in the order a person reads them; any others follow, sorted
 PARAMETER_ORDER = (
@@ -49,10 +50,14 @@ def load(path):
             raise NotARunFile(f"{path!r} is not a readable run file of granular-gas: {err.reason}") from None
         except OSError as err:
             raise NotARunFile(f"{path!r} cannot be read: {err.strerror or err}") from None
-    missing = [key for key in ("status", "parameters_json", "final_tau") if key not in ds.attrs]
+    missing = [key for key in ("status", "parameters_hash", "final_tau") if key not in ds.attrs]
     if missing:
         raise NotARunFile(f"{path!r} is not a run file of granular-gas simulate: it has no {' or '.join(missing)} attribute "
                           f"(a file of another kind: {ds.attrs.get('title', 'no title')!r})")
+    try:
+        parameters_from_attributes(ds.attrs)
+    except ValueError as err:
+        raise NotARunFile(f"{path!r} is not a run file of granular-gas simulate: {err}") from None
     return ds, [str(w.message) for w in caught if issubclass(w.category, RenamedVariablesWarning)]
 
 
@@ -128,7 +133,7 @@ def _recorded(ds):
 def summary(ds, path):
     """The lines ``granular-gas show`` prints for the run Dataset ``ds`` read from ``path``."""
     a = ds.attrs
-    params = json.loads(a["parameters_json"])
+    params = parameters_from_attributes(a)
     order = [k for k in PARAMETER_ORDER if k in params] + sorted(set(params) - set(PARAMETER_ORDER))
     lines = [f"{path}: {a.get('title', 'a granular-gas run')}",
              _row("written", f"{a.get('history', 'unknown')} ({a.get('source', 'granular-gas')}, code {a.get('code_digest', 'unknown')})", 0),
@@ -156,7 +161,8 @@ def summary(ds, path):
     if "momentum_drift_max" in a:
         metrics.append(("momentum drift", f"{float(a['momentum_drift_max']):.3g} (max; com velocity removed {_number(float(a['com_velocity_removed']))})"))
     lines += [_row(label, text) for label, text in metrics if text is not None]
-    lines += [_row("recorded", _recorded(ds), 0), _row("missing records", a.get("missing_records", "none"), 0)]
+    missing = a.get("missing_records", "none")  # absent where every record asked for was reached
+    lines += [_row("recorded", _recorded(ds), 0), _row("missing records", missing, 0)]
     return lines
 
 
