@@ -1,4 +1,4 @@
-"""The run's own clock samples (driver.ClockSeries), taken inside the kernel.
+"""The run's own clock samples (driver.ClockSeries), taken inside the kernel; and the kernels' sort.
 
 The kernel writes a sample when N reaches the next point of the grid and
 goes on; the reference is the other way the driver has of taking one: stop
@@ -62,3 +62,17 @@ def test_cases_reach_what_they_are_for(monkeypatch):
     assert renorm.renormalisations > 0
     collapsed = driver.Run(RunParameters(**CASES["collapse, continued"])).execute()
     assert collapsed.collapse is not None and collapsed.zero_time_collisions > 0
+
+
+def test_sorted_copy_is_np_sort():
+    """The kernels' own sort (the queue's width estimate, the pair moments) against numpy's."""
+    from granular_gas.impl.observe import pair_moments, sorted_copy
+
+    rng = np.random.default_rng(5)
+    for n in (0, 1, 2, 3, 7, 64, 1000):
+        for a in (rng.normal(size=n), rng.integers(0, 4, n).astype(float), np.sort(rng.normal(size=n))[::-1].copy()):
+            np.testing.assert_array_equal(sorted_copy(a), np.sort(a))
+    # the pair moments by their definition, over every pair
+    c = rng.normal(size=300)
+    g = np.abs(c[:, None] - c[None, :])[np.triu_indices(300, 1)]
+    np.testing.assert_allclose(pair_moments(c), (g.mean(), (g**3).mean()), rtol=1e-12)

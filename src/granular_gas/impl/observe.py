@@ -2,7 +2,45 @@
 
 import numpy as np
 
-from .jit import jit
+from .jit import jit, jit_call
+
+
+@jit_call
+def sorted_copy(a):
+    """``a`` (1-d float64, no nan) sorted ascending, by heapsort.
+
+    The same values in the same order as ``np.sort``; numba compiles its
+    quicksort in several specialisations, which took longer than every
+    other kernel but the event loop, for the two callers here (the queue's
+    width estimate and :func:`pair_moments`), neither of them hot.
+    """
+    s = a.copy()
+    n = s.shape[0]
+    for root in range(n // 2 - 1, -1, -1):  # a max-heap ...
+        _sift_down(s, root, n)
+    for end in range(n - 1, 0, -1):  # ... whose maximum goes to the end, n - 1 times
+        x = s[0]
+        s[0] = s[end]
+        s[end] = x
+        _sift_down(s, 0, end)
+    return s
+
+
+@jit
+def _sift_down(s, root, end):
+    """Restore the max-heap order of ``s[root:end]`` below ``root``."""
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and s[child] < s[child + 1]:
+            child += 1
+        if not s[root] < s[child]:
+            return
+        x = s[root]
+        s[root] = s[child]
+        s[child] = x
+        root = child
 
 
 @jit
@@ -16,7 +54,7 @@ def pair_moments(c):
     n = c.shape[0]
     if n < 2:
         return 0.0, 0.0
-    s = np.sort(c)
+    s = sorted_copy(c)
     s1 = 0.0
     s2 = 0.0
     s3 = 0.0

@@ -43,6 +43,7 @@ from .layout import (
     QF_INV_WIDTH, QF_WIDTH, Q_BK_SINCE, Q_CUR, Q_EV_SINCE, Q_NENTRIES, Q_NFINITE, Q_NNAN, Q_NSPILL,
     Q_REBUILDS, Q_YEAR_END, ROW, SV_NONE, SV_OK, SV_YEAR, T,
 )
+from .observe import sorted_copy
 
 # Re-tune the width when a bucket holds on average more than OCC_HIGH or
 # fewer than OCC_LOW events; aim for OCC_TARGET.  The check period is a
@@ -172,7 +173,7 @@ def estimate_width(t_now, rec):
                 j += 1
     if m == 0:
         return _clamp_width(1.0, t_now)
-    ahead = np.sort(ahead[:m])
+    ahead = sorted_copy(ahead[:m])
     k = max(1, m // 8)
     # the k-th earliest of the sample is about the (k * stride)-th of all
     w = OCC_TARGET * ahead[k - 1] / (k * stride)
