@@ -559,13 +559,15 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 te = rec[_u(e), T]
                 # live: the slot's time still falls into this bucket, i.e.
                 # floor(te / width) <= cur (inf is never live)
-                if te * inv_w < lim:
-                    if w != j:
-                        rows[_u(r), w] = e  # compact over the stale entries
-                    w += 1
-                    if te < tb or (te == tb and e < s):
-                        s = e
-                        tb = te
+                live = te * inv_w < lim
+                # compact over the stale entries; no branches (which entry is
+                # live, or the earliest, is unpredictable): the store also
+                # where it changes nothing, the choice as selects
+                rows[_u(r), w] = e
+                w += int(live)
+                better = live & ((te < tb) | ((te == tb) & (e < s)))
+                s = e if better else s
+                tb = te if better else tb
             rows[_u(r), 0] = w - 1
             nentries -= k + 1 - w
             if nspill > 0:
@@ -857,16 +859,12 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             if tn == old:
                 continue
             rec[_u(u), T] = tn
-            fin_old = old != np.inf
-            fin_new = tn != np.inf
-            if fin_new != fin_old:
-                nfinite += 1 if fin_new else -1
-            if not fin_new:
-                continue  # an old entry, if any, is stale now
+            nfinite += int(tn != np.inf) - int(old != np.inf)
+            # (the bucket of inf is inf: beyond every year, and never an old entry's)
             fb = Q.bucket(tn, cur, inv_w)
             if fb >= year_end:
-                continue  # beyond this year: the year-end sweep finds it
-            if fin_old and Q.bucket(old, cur, inv_w) == fb:
+                continue  # beyond this year (or none): the year-end sweep finds it
+            if Q.bucket(old, cur, inv_w) == fb:
                 continue  # the old entry, in the same bucket, stays live
             rr = np.int64(fb) & mask
             if prefetch and fb > cur and npend < PENDING:
