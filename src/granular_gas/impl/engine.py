@@ -559,15 +559,19 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 te = rec[_u(e), T]
                 # live: the slot's time still falls into this bucket, i.e.
                 # floor(te / width) <= cur (inf is never live)
-                live = te * inv_w < lim
-                # compact over the stale entries; no branches (which entry is
-                # live, or the earliest, is unpredictable): the store also
-                # where it changes nothing, the choice as selects
+                # compact over the stale entries and keep the earliest (time,
+                # slot) of all: without branches (which entry is live, or the
+                # earliest, is unpredictable), the store also where it changes
+                # nothing.  A live time is below every stale one (the bucket's
+                # end lies between), so the earliest is live if any entry is.
                 rows[_u(r), w] = e
-                w += int(live)
-                better = live & ((te < tb) | ((te == tb) & (e < s)))
-                s = e if better else s
-                tb = te if better else tb
+                w += int(te * inv_w < lim)
+                better = (te < tb) | ((te == tb) & (e < s))
+                s ^= (s ^ e) & -int(better)
+                tb = min(tb, te)
+            if s >= 0 and not (tb * inv_w < lim):
+                s = -1  # every entry was stale
+                tb = np.inf
             rows[_u(r), 0] = w - 1
             nentries -= k + 1 - w
             if nspill > 0:
