@@ -94,6 +94,28 @@ def _logdiffexp(hi, lo):
         return hi + np.log(-np.expm1(np.minimum(lo - hi, 0.0)))
 
 
+def _records(tau, ln_T, t, ln_t, zero_time):
+    """The arrays of :func:`clock_ratio`, ``ln_t`` from ``t`` if not given, up to the first missing record."""
+    tau = np.asarray(tau, float)
+    ln_T = np.asarray(ln_T, float)
+    if ln_t is None:
+        if t is None:
+            raise ValueError("clock_ratio needs t or ln_t")
+        with np.errstate(divide="ignore"):
+            ln_t = np.log(np.asarray(t, float))
+    ln_t = np.asarray(ln_t, float)
+    keep = np.isfinite(tau) & np.isfinite(ln_T) & ~np.isnan(ln_t)
+    # the run's records end at the first missing one
+    stop = int(np.argmin(keep)) if not keep.all() else keep.size
+    z = None if zero_time is None else np.asarray(zero_time, float)[:stop]
+    return tau[:stop], ln_T[:stop], ln_t[:stop], z
+
+
+def _one_window(tau, span):
+    """Whether the records ``tau`` hold one window of ``span`` (the first one's end is the last sample or before)."""
+    return tau.size >= 2 and tau[-1] >= tau[0] + span * (1 - 1e-12)
+
+
 def clock_ratio(tau, ln_T, t=None, ln_t=None, *, omega0, span=SPAN, zero_time=None):
     """The clock ratio dt_hom/dt over windows of at least ``span`` tau; a DataFrame.
 
@@ -106,22 +128,17 @@ def clock_ratio(tau, ln_T, t=None, ln_t=None, *, omega0, span=SPAN, zero_time=No
     clock did not move at all), ``ratio``, and, with ``zero_time`` (cumulative
     zero-time collisions at the records), ``zero_time_per_grain`` in the window.
     """
-    tau = np.asarray(tau, float)
-    ln_T = np.asarray(ln_T, float)
-    if ln_t is None:
-        if t is None:
-            raise ValueError("clock_ratio needs t or ln_t")
-        with np.errstate(divide="ignore"):
-            ln_t = np.log(np.asarray(t, float))
-    ln_t = np.asarray(ln_t, float)
-    keep = np.isfinite(tau) & np.isfinite(ln_T) & ~np.isnan(ln_t)
-    # the run's records end at the first missing one
-    stop = int(np.argmin(keep)) if not keep.all() else keep.size
-    tau, ln_T, ln_t = tau[:stop], ln_T[:stop], ln_t[:stop]
-    z = None if zero_time is None else np.asarray(zero_time, float)[:stop]
-    cols = ["tau_start", "tau_end", "t_start", "ln_ratio", "ratio", "zero_time_per_grain"]
-    if tau.size < 2:
-        return pd.DataFrame(columns=cols)
+    return pd.DataFrame(_windows(*_records(tau, ln_T, t, ln_t, zero_time), omega0, span), columns=COLUMNS)
+
+
+COLUMNS = ["tau_start", "tau_end", "t_start", "ln_ratio", "ratio", "zero_time_per_grain"]
+
+
+def _windows(tau, ln_T, ln_t, z, omega0, span):
+    """:func:`clock_ratio`'s columns as a dict of arrays, from :func:`_records`' arrays
+    (no pandas: every run is judged, and a small call's table would cost more than the run)."""
+    if not _one_window(tau, span):
+        return {c: np.empty(0) for c in COLUMNS}
     l = ln_T - ln_T[0]
     seg = _log_interval_time(np.diff(tau), l[:-1], l[1:]) - math.log(omega0)
     # cumulative ln of dt_hom from record 0 (log-sum-exp, stable)
@@ -136,14 +153,13 @@ def clock_ratio(tau, ln_T, t=None, ln_t=None, *, omega0, span=SPAN, zero_time=No
     ln_dt = _logdiffexp(ln_t[j], ln_t[i])
     with np.errstate(invalid="ignore"):
         ln_r = np.where(np.isfinite(ln_dt), ln_hom - ln_dt, math.inf)
-    out = pd.DataFrame({
+    return {
         "tau_start": tau[i], "tau_end": tau[j],
-        "t_start": [math.exp(x) if x < 709 else math.inf for x in ln_t[i]],
+        "t_start": np.array([math.exp(x) if x < 709 else math.inf for x in ln_t[i]]),
         "ln_ratio": ln_r,
-        "ratio": [math.exp(min(x, 709.0)) for x in ln_r],
+        "ratio": np.array([math.exp(min(x, 709.0)) for x in ln_r]),
         "zero_time_per_grain": np.full(count, math.nan) if z is None else z[j] - z[i],
-    }, columns=cols)
-    return out
+    }
 
 
 def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, init="uniform", omega0=None,
@@ -162,14 +178,14 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
     """
     if omega0 is None:
         omega0 = initial_collision_frequency(n, length, v_max, init)
-    table = clock_ratio(tau, ln_T, t, ln_t, omega0=omega0, span=span, zero_time=zero_time)
+    table = _windows(*_records(tau, ln_T, t, ln_t, zero_time), omega0, span)
     result = {
         "detected": False, "judged": False, "onset_tau": None, "onset_t": None, "detected_tau": None,
         "max_ratio": math.nan, "max_ratio_tau": math.nan, "zero_time_after_onset": None,
         "threshold": float(threshold), "onset_level": float(onset_level), "span": float(span), "omega0": float(omega0),
         "criterion": f"clock ratio dt_hom/dt over {span:g} tau > {threshold:g} (onset: ratio > {onset_level:g})",
     }
-    if table.empty:
+    if table["ln_ratio"].size == 0:
         covered = 0.0
         taus = np.asarray(tau, float)
         taus = taus[np.isfinite(taus)]
@@ -179,10 +195,10 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
                                f"{span:g} tau of the criterion ({result['criterion']})")
         return result
     result["judged"] = True
-    ln_r = table["ln_ratio"].values
+    ln_r = table["ln_ratio"]
     k = int(np.argmax(ln_r))
     result["max_ratio"] = float(math.exp(min(ln_r[k], 709.0)))
-    result["max_ratio_tau"] = float(table["tau_start"].values[k])
+    result["max_ratio_tau"] = float(table["tau_start"][k])
     above = np.nonzero(ln_r > math.log(threshold))[0]
     if above.size == 0:
         return result
@@ -191,8 +207,8 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
     low = math.log(onset_level)
     while start > 0 and ln_r[start - 1] > low:
         start -= 1
-    result.update(detected=True, onset_tau=float(table["tau_start"].values[start]),
-                  onset_t=float(table["t_start"].values[start]), detected_tau=float(table["tau_start"].values[first]))
+    result.update(detected=True, onset_tau=float(table["tau_start"][start]),
+                  onset_t=float(table["t_start"][start]), detected_tau=float(table["tau_start"][first]))
     if zero_time is not None:
         z = np.asarray(zero_time, float)
         tau_arr = np.asarray(tau, float)
