@@ -169,22 +169,15 @@ def _merged_speed(c_hi, c_lo, zg):
 
 
 @jit_call
-def _collide_tight(va, la, vb, lb, g, alpha, merge, zg):
+def _collide_tight(va, la, vb, lb, g, alpha):
     """New double-double velocities ``(nva, nla, nvb, nlb)`` of a tight pair.
 
     ``c -/+ alpha*g/2`` around the pair's mean ``c`` in double-double: the
     new relative velocity ``-alpha*g`` is resolved to about 2**-100 of the
     speeds, not to their round-off.  A pair that would not recede (below
-    that resolution, or by round-off) moves as one; with ``merge`` (a
-    collapse) it merges at a velocity on the grid of :func:`_merged_speed`
-    for the run's closing speed ``zg``.
+    that resolution, or by round-off) moves as one.
     """
-    cs, ce = _two_sum(va, vb)
-    c_hi = 0.5 * cs
-    c_lo = 0.5 * (ce + (la + lb))
-    if merge:
-        m = _merged_speed(c_hi, c_lo, zg)
-        return m, 0.0, m, 0.0
+    c_hi, c_lo = _mean_dd(va, la, vb, lb)
     hh = 0.5 * alpha * g
     nva, nla = _dd_add(c_hi, c_lo, -hh)
     nvb, nlb = _dd_add(c_hi, c_lo, hh)
@@ -192,6 +185,21 @@ def _collide_tight(va, la, vb, lb, g, alpha, merge, zg):
         m, ml = _two_sum(c_hi, c_lo)
         return m, ml, m, ml
     return nva, nla, nvb, nlb
+
+
+@jit_scalar
+def _mean_dd(va, la, vb, lb):
+    """The mean of the double-double velocities ``va + la`` and ``vb + lb``, as ``(hi, lo)``."""
+    cs, ce = _two_sum(va, vb)
+    return 0.5 * cs, 0.5 * (ce + (la + lb))
+
+
+@jit_scalar
+def _merged_velocity(va, la, vb, lb, zg):
+    """The common velocity of a tight pair merged in a collapse (its mean on the
+    grid of :func:`_merged_speed` for the run's closing speed ``zg``)."""
+    c_hi, c_lo = _mean_dd(va, la, vb, lb)
+    return _merged_speed(c_hi, c_lo, zg)
 
 
 @jit_call
@@ -733,7 +741,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 # double, where c -/+ hh rounds monotonically (the pair
                 # recedes) and the rounding, far below alpha*g, is dropped
                 if tight:
-                    nva, nla, nvb, nlb = _collide_tight(va, la, vb, lb, g, alpha, False, g)
+                    nva, nla, nvb, nlb = _collide_tight(va, la, vb, lb, g, alpha)
                     # the relative speed fell below the resolution of the
                     # pair's double velocities (the low parts may still tell
                     # them apart): the sign of a collapse (a pair that is not
@@ -805,7 +813,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                     gn1 = _closing_speed(_u(lu1), _u(u1), n, rec, xref, cold)
                     gn2 = gn1
                 else:
-                    m = _collide_tight(va, la, vb, lb, g, alpha, True, zg)[0]
+                    m = _merged_velocity(va, la, vb, lb, zg)
                     rec[_u(a), V] = m
                     rec[_u(b), V] = m
                     cold[_u(ra), C_VL] = 0.0
