@@ -231,8 +231,9 @@ def test_judgement_with_and_without_records_agrees():
 
 
 def test_clock_samples_leave_every_record_unchanged(monkeypatch):
-    # the clock samples stop the kernel more often; the run must not notice:
-    # every recorded array equal bit for bit to a run sampled (almost) never
+    # taking the clock samples (in the kernel, or at a stop where its buffer is
+    # full) must leave the run alone: every recorded array equal bit for bit
+    # to a run sampled (almost) never
     kw = dict(n=3000, length=3000.0, alpha=0.8, tau_end=40, seed=3, regularization="tc", t_c=1e-6,
               record_tau=np.linspace(0, 40, 81), histogram_tau=[5, 20, 40], moments_tau=[1, 10, 30], snapshot_tau=[7.3])
     sampled = gg.simulate(**kw)
