@@ -113,7 +113,8 @@ class ClockSeries:
             self.count += taken
             self.last = int(got[-1, layout.CK_N])
             self.next = max(self.count * self.step, self.last + 1)
-            state.es[layout.E_CLOCK_TAKEN] = 0
+        state.es[layout.E_CLOCK_TAKEN] = 0
+        state.es[layout.E_CLOCK_NEXT] = np.iinfo(np.int64).max  # disarmed: a later advance() outside the driver takes none
 
     def finish(self, n_now, state):
         """The end of the run, if it is not a sample already (it may lie off the grid)."""

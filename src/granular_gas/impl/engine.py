@@ -238,7 +238,7 @@ def _ln_clock(sumv2, n, k, origin_hi, origin_lo, t):
     """``(ln T, ln t)`` in physical units from the internal sum of v**2 of ``n``
     grains, the exponent ``k`` and the clock ``t`` relative to the origin;
     the same operations as ``KernelState.ln_temperature`` and ``ln_time``."""
-    ln_temp = math.log(sumv2 / n) - 2.0 * k * LN2 if sumv2 > 0.0 else -np.inf
+    ln_temp = -np.inf if sumv2 <= 0.0 else math.log(sumv2 / n) - 2.0 * k * LN2  # nan stays nan, as there
     ta = origin_hi + (origin_lo + t)
     ln_time = math.log(ta) + k * LN2 if ta > 0.0 else -np.inf
     return ln_temp, ln_time

@@ -9,10 +9,11 @@ from .jit import jit, jit_call
 def sorted_copy(a):
     """``a`` (1-d float64, no nan) sorted ascending, by heapsort.
 
-    The same values in the same order as ``np.sort``; numba compiles its
-    quicksort in several specialisations, which took longer than every
-    other kernel but the event loop, for the two callers here (the queue's
-    width estimate and :func:`pair_moments`), neither of them hot.
+    Equal to ``np.sort``'s result (only -0.0 and 0.0 may trade places).
+    numba compiles np.sort's quicksort in several specialisations, which
+    took longer than every other kernel but the event loop, for the two
+    callers here (the queue's width estimate and :func:`pair_moments`),
+    neither of them hot.
     """
     s = a.copy()
     n = s.shape[0]
