@@ -56,7 +56,15 @@ def test_a_publish_writes_the_gallery_and_only_a_flag_under_the_outdir(project):
         (project / "out" / "figures" / png.name).write_bytes(b"new " + png.read_bytes())
     (project / "out" / "readme_block.md").write_text("<!-- results:begin -->\nnew numbers\n<!-- results:end -->\n")
     (project / "out" / "results.md").write_text("# Results\n\nnew numbers\n")
+    # a gallery row edited by hand: the publish writes the studies' gallery back
+    readme = project / "README.md"
+    from granular_gas import studies
+
+    assert studies.gallery() in readme.read_text()
+    readme.write_text(readme.read_text().replace("| Fig. 2: T(τ) for several α |", "| edited by hand |"))
+    git(project, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qam", "a gallery edited by hand")
     snakemake(project, "--config", "publish=True", "--allowed-rules", "publish", "--", "out/published.flag")
+    assert studies.gallery() in readme.read_text() and "edited by hand" not in readme.read_text()
     changed = git(project, "status", "--porcelain", "--untracked-files=all", "--", "docs", "README.md").splitlines()
     names = {line.split()[-1] for line in changed}
     assert "README.md" in names and len(names) > 10  # the README and the quick preset's figures

@@ -95,8 +95,11 @@ def test_the_caption_files_are_rewritten_only_when_their_words_change(tmp_path):
 
 
 def test_the_readme_gallery_is_the_studies_gallery():
-    # the gallery's words live beside each study's plot (GALLERY); the README shows them
-    assert studies.gallery() in (ROOT / "README.md").read_text()
+    # the gallery's words live beside each study's plot (GALLERY); the README shows them, between
+    # the markers the publish step splices at
+    from granular_gas.report import gallery_block
+
+    assert gallery_block(studies.gallery()) in (ROOT / "README.md").read_text()
     assert studies.gallery().count("docs/figures/") == 6  # figures 2-7 of the paper
 
 
@@ -137,3 +140,13 @@ def test_the_readme_block_is_a_table_of_headlines_each_from_an_existing_table(qu
     page = (out / "results.md").read_text()
     assert page == report.results_page(summaries) and page.count("\n|") > 20
     assert max(map(len, page.splitlines())) <= 300
+
+
+def test_splice_replaces_the_gallery_and_names_a_missing_block():
+    from granular_gas.report import GALLERY_BEGIN, GALLERY_END, gallery_block, splice
+
+    text = f"intro\n{GALLERY_BEGIN}\n\n| old | table |\n\n{GALLERY_END}\nafter\n"
+    out = splice(text, gallery_block("| new | table |"), GALLERY_BEGIN, GALLERY_END)
+    assert out == f"intro\n{gallery_block('| new | table |')}\nafter\n"
+    with pytest.raises(ValueError, match="no gallery block"):
+        splice("intro\n| a table without markers |\n", gallery_block("x"), GALLERY_BEGIN, GALLERY_END)

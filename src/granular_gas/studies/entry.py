@@ -30,7 +30,7 @@ import threading
 import time
 from contextlib import contextmanager
 
-from . import STUDIES, module
+from . import STUDIES, gallery, module
 from .tables import read_csv, read_json, write_csv, write_json, write_text
 
 log = logging.getLogger("granular_gas")
@@ -247,7 +247,7 @@ def timings(smk):
 
 
 def publish(smk):
-    """Copy the PNGs into the committed gallery, splice the block into the README and write the results page.
+    """Copy the PNGs into the committed gallery, splice the block and the gallery table into the README and write the results page.
 
     The gallery is no output of the rule (Snakemake would delete it when the
     job fails): every file is prepared first, under a temporary name, and
@@ -257,12 +257,13 @@ def publish(smk):
     import os
 
     from ..atomic import atomic_path
-    from ..report import splice
+    from ..report import GALLERY_BEGIN, GALLERY_END, gallery_block, splice
 
     with open(smk.input.block) as fh:
         block = fh.read().rstrip("\n")
     with open(smk.params.readme) as fh:
         text = splice(fh.read(), block)  # before any file is touched: fails on a README without its markers
+    text = splice(text, gallery_block(gallery()), GALLERY_BEGIN, GALLERY_END)
     os.makedirs(smk.params.gallery, exist_ok=True)
     with contextlib.ExitStack() as stack:
         for src in _files(smk.input.figures):
