@@ -20,8 +20,6 @@ from .impl import layout
 from .impl import queue
 from .impl.observe import sum_squares
 
-LN2 = math.log(2.0)
-
 
 def initial_state(params):
     """Positions and velocities at t = 0 (physical units), and the removed mean velocity."""
@@ -86,15 +84,12 @@ class KernelState:
         return 2.0 * self.ncoll / self.n
 
     def ln_temperature(self, sumv2=None):
-        s = self.ef[layout.E_SUMV2] if sumv2 is None else sumv2
-        if s <= 0:
-            return -np.inf
-        return math.log(s / self.n) - 2.0 * self.k * LN2
+        return engine.ln_temperature(self.ef[layout.E_SUMV2] if sumv2 is None else sumv2, self.n, self.k)
 
     def _absolute(self, t_int=None):
         """Internal time since the start: origin plus the relative clock ``t_int``."""
         t = self.ef[layout.E_T_NOW] if t_int is None else t_int
-        return self.ef[layout.E_ORIGIN_HI] + (self.ef[layout.E_ORIGIN_LO] + t)
+        return engine.absolute_time(self.ef[layout.E_ORIGIN_HI], self.ef[layout.E_ORIGIN_LO], t)
 
     def physical_time(self, t_int=None):
         """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
@@ -109,8 +104,7 @@ class KernelState:
         """Natural log of the physical time, exact at any magnitude (-inf at t = 0)."""
         if t_int is None and self.t_final is not None:
             return math.log(self.t_final) if self.t_final > 0 else -math.inf
-        t = self._absolute(t_int)
-        return math.log(t) + self.k * LN2 if t > 0 else -math.inf
+        return engine.ln_time(self._absolute(t_int), self.k)
 
     def reschedule(self):
         """Schedule every slot's next event from now and rebuild the queue."""

@@ -66,7 +66,7 @@ import math
 import numpy as np
 
 from . import queue as Q
-from .jit import jit, jit_call, jit_scalar
+from .jit import jit, jit_call
 from .layout import (
     C_VHI, C_VL, C_ZFIRST, C_ZFIRST_T, C_ZG, C_ZLAST, C_ZRUN, C_ZSTART,
     CK_LN_T, CK_LN_TIME, CK_N, CK_NZERO,
@@ -112,14 +112,14 @@ TIGHT = 2.0**-12
 LN2 = math.log(2.0)
 
 
-@jit_scalar
+@jit_call
 def _u(i):
     """An index as unsigned: numba then skips the negative-index wraparound
     (three instructions per array access in the event loop)."""
     return np.uint64(i)
 
 
-@jit_scalar
+@jit_call
 def _two_sum(a, b):
     """``(s, e)`` with ``s = fl(a + b)`` and ``s + e == a + b`` exactly (Knuth)."""
     s = a + b
@@ -127,20 +127,20 @@ def _two_sum(a, b):
     return s, (a - (s - bp)) + (b - bp)
 
 
-@jit_scalar
+@jit_call
 def _dd_add(hi, lo, x):
     """The double-double ``hi + lo`` plus the double ``x``, normalised; scalars only."""
     s, e = _two_sum(hi, x)
     return _two_sum(s, e + lo)
 
 
-@jit_scalar
+@jit_call
 def _low(vl, vhi, v):
     """A grain's low part ``vl``, if its velocity is still ``vhi`` (else 0); scalars only."""
     return vl if vhi == v else 0.0
 
 
-@jit_scalar
+@jit_call
 def _run_speed(g, zlast_a, tl_a, zg_a, zlast_b, tl_b, zg_b):
     """The closing speed at the start of the zero-time run that a collision
     at closing speed ``g`` continues (``g`` if it starts one); scalars only."""
@@ -152,7 +152,7 @@ def _run_speed(g, zlast_a, tl_a, zg_a, zlast_b, tl_b, zg_b):
     return zg
 
 
-@jit_scalar
+@jit_call
 def _merged_speed(c_hi, c_lo, zg):
     """The common velocity of a pair merged in a collapse; scalars only.
 
@@ -187,14 +187,14 @@ def _collide_tight(va, la, vb, lb, g, alpha):
     return nva, nla, nvb, nlb
 
 
-@jit_scalar
+@jit_call
 def _mean_dd(va, la, vb, lb):
     """The mean of the double-double velocities ``va + la`` and ``vb + lb``, as ``(hi, lo)``."""
     cs, ce = _two_sum(va, vb)
     return 0.5 * cs, 0.5 * (ce + (la + lb))
 
 
-@jit_scalar
+@jit_call
 def _merged_velocity(va, la, vb, lb, zg):
     """The common velocity of a tight pair merged in a collapse (its mean on the
     grid of :func:`_merged_speed` for the run's closing speed ``zg``)."""
@@ -233,18 +233,26 @@ def _flush(npend, pend_slot, pend_row, rows, spill, nspill):
     return nspill, overflow
 
 
-@jit_scalar
-def _ln_clock(sumv2, n, k, origin_hi, origin_lo, t):
-    """``(ln T, ln t)`` in physical units from the internal sum of v**2 of ``n``
-    grains, the exponent ``k`` and the clock ``t`` relative to the origin;
-    the same operations as ``KernelState.ln_temperature`` and ``ln_time``."""
-    ln_temp = -np.inf if sumv2 <= 0.0 else math.log(sumv2 / n) - 2.0 * k * LN2  # nan stays nan, as there
-    ta = origin_hi + (origin_lo + t)
-    ln_time = math.log(ta) + k * LN2 if ta > 0.0 else -np.inf
-    return ln_temp, ln_time
+@jit_call
+def ln_temperature(sumv2, n, k):
+    """ln T in physical units from the internal sum of v**2 of ``n`` grains
+    at exponent ``k`` (-inf at T = 0; nan stays nan)."""
+    return -np.inf if sumv2 <= 0.0 else math.log(sumv2 / n) - 2.0 * k * LN2
 
 
-@jit_scalar
+@jit_call
+def absolute_time(origin_hi, origin_lo, t):
+    """Internal time since the start: the origin ``origin_hi + origin_lo`` plus the clock ``t``."""
+    return origin_hi + (origin_lo + t)
+
+
+@jit_call
+def ln_time(t_abs, k):
+    """ln t in physical units from the internal time since the start at exponent ``k`` (-inf at t = 0)."""
+    return math.log(t_abs) + k * LN2 if t_abs > 0.0 else -np.inf
+
+
+@jit_call
 def gap_time(t, h, g):
     """Time at which a gap ``h`` (at time ``t``) closing at speed ``g`` is used up; scalars only.
 
@@ -409,8 +417,8 @@ def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
     without an event.  All state lives in the arrays, so a later call resumes
     exactly where this one stopped.
 
-    Clock samples: when N reaches ``es[E_CLOCK_NEXT]`` the state (N, sum of
-    v**2, clock, origin, zero-time count) goes into the next row of
+    Clock samples: when N reaches ``es[E_CLOCK_NEXT]`` the state (N, ln T,
+    ln t, zero-time count) goes into the next row of
     ``samples`` (``es[E_CLOCK_TAKEN]`` of them so far), ``E_CLOCK_NEXT``
     moves on by ``es[E_CLOCK_STEP]``, up to ``es[E_CLOCK_LEFT]`` samples: the
     state a stop at that N would have shown.
@@ -518,10 +526,9 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             if clock_left == 0:
                 status = ST_CLOCK
                 break
-            ln_temp, ln_time = _ln_clock(sumv2, n, k_exp, ef[E_ORIGIN_HI], ef[E_ORIGIN_LO], t_now)
             samples[_u(clock_taken), CK_N] = ncoll
-            samples[_u(clock_taken), CK_LN_T] = ln_temp
-            samples[_u(clock_taken), CK_LN_TIME] = ln_time
+            samples[_u(clock_taken), CK_LN_T] = ln_temperature(sumv2, n, k_exp)
+            samples[_u(clock_taken), CK_LN_TIME] = ln_time(absolute_time(ef[E_ORIGIN_HI], ef[E_ORIGIN_LO], t_now), k_exp)
             samples[_u(clock_taken), CK_NZERO] = nzero
             clock_taken += 1
             clock_left -= 1
@@ -566,12 +573,12 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 e = rows[_u(r), j]
                 te = rec[_u(e), T]
                 # live: the slot's time still falls into this bucket, i.e.
-                # floor(te / width) <= cur (inf is never live)
-                # compact over the stale entries and keep the earliest (time,
-                # slot) of all: without branches (which entry is live, or the
-                # earliest, is unpredictable), the store also where it changes
-                # nothing.  A live time is below every stale one (the bucket's
-                # end lies between), so the earliest is live if any entry is.
+                # floor(te / width) <= cur (inf is never live).  Compact over
+                # the stale entries and keep the earliest (time, slot) of all,
+                # without branches (which entry is live, or the earliest, is
+                # unpredictable): the store also where it changes nothing.  A
+                # live time is below every stale one (the bucket's end lies
+                # between), so the earliest is live if any entry is.
                 rows[_u(r), w] = e
                 w += int(te * inv_w < lim)
                 better = (te < tb) | ((te == tb) & (e < s))

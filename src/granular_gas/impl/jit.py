@@ -157,32 +157,25 @@ def jit(func):
     argument, which otherwise costs more than the helper's own work inside
     the event loop.  It is dear in compile time (each call site gets a copy
     of the helper's IR, typed again): helpers of scalars take
-    :func:`jit_scalar`.  Called from Python, a kernel is an ordinary
-    compiled function.
+    :func:`jit_call`.  Called from Python, a kernel is an ordinary compiled
+    function.
     """
     return _cached(numba.njit(inline="always", **_OPTIONS)(func))
 
 
-def jit_scalar(func):
-    """Compile a helper that takes and returns scalars only.
-
-    Compiled once as a function of its own, which LLVM inlines into its
-    callers' machine code: the same code as numba's inlining without its
-    compile cost (``_u`` alone has about a hundred call sites in the event
-    loop), and scalars carry no reference counts to lose.
-    """
-    return _cached(numba.njit(**_OPTIONS)(func))
-
-
 def jit_call(func):
-    """Compile a branch of the event loop, or the loop itself, as a real call (``inline="never"``).
+    """Compile a kernel as a function of its own (``inline="never"`` for numba).
 
-    For branches taken rarely (the tight-pair and wall updates) or about once
-    per bucket (flushing the pending entries): kept out of the loop, they
-    leave the common path's code and registers alone.  Scalar arguments cost
-    no reference counting; an array argument (``_flush``'s) costs it once
-    per call, not once per event.  The event loop (``engine._events``) is
-    one too: inlined into ``advance`` it would save one call per chunk of
-    events, at a compile cost.
+    Compiled once, whatever its callers; LLVM then decides at the machine-code
+    level.  The small helpers of scalars (``_u`` alone has about a hundred
+    call sites in the event loop) it inlines into their callers: the same
+    code as numba's inlining without its compile cost, and scalars carry no
+    reference counts.  The branches taken rarely (the tight-pair and wall
+    updates) or about once per bucket (flushing the pending entries) stay
+    calls: kept out of the loop, they leave the common path's code and
+    registers alone; an array argument (``_flush``'s) costs its reference
+    counting once per call, not once per event.  The event loop
+    (``engine._events``) is one too: inlined into ``advance`` it would save
+    one call per chunk of events, at a compile cost.
     """
     return _cached(numba.njit(inline="never", **_OPTIONS)(func))

@@ -95,7 +95,7 @@ E_CLOCK_LEFT = 16  # samples the buffer may still take in this call; at 0 a due 
 E_CLOCK_TAKEN = 17  # samples in the buffer
 E_NINT = 18
 
-# -- the clock samples the kernel takes itself, ``clock[j]`` --------------------------
+# -- the clock samples the kernel takes itself, ``samples[j]`` ------------------------
 # (for the driver's ClockSeries: at small n a sample every few hundred events,
 # each a return to Python, would cost as much as the events)
 CK_N = 0  # collisions N at the sample

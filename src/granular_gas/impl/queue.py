@@ -38,7 +38,7 @@ indices and their allocation are in :mod:`.layout`.
 
 import numpy as np
 
-from .jit import jit, jit_call, jit_scalar
+from .jit import jit, jit_call
 from .layout import (
     QF_INV_WIDTH, QF_WIDTH, Q_BK_SINCE, Q_CUR, Q_EV_SINCE, Q_NENTRIES, Q_NFINITE, Q_NNAN, Q_NSPILL,
     Q_REBUILDS, Q_YEAR_END, ROW, SV_NONE, SV_OK, SV_YEAR, T,
@@ -61,7 +61,7 @@ WIDTH_SAMPLE = 1 << 16
 MIN_WIDTH_REL = 2.0**-50
 
 
-@jit_scalar
+@jit_call
 def bucket(t, cur, inv_width):
     """Absolute bucket of time ``t`` as a float (never before ``cur``)."""
     fb = np.floor(t * inv_width)
