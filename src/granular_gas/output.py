@@ -24,7 +24,7 @@ from .provenance import __version__, code_digest, command_line, software_version
 from .runfile import CorruptFileError, MissingFileError, content_digest, open_run, write_netcdf
 
 # the run files' names, importable from here as before runfile.py held them
-__all__ = ["describe", "parameter_attributes", "parameters_from_attributes",
+__all__ = ["describe", "parameter_attributes", "parameters_from_attributes", "seed_set_attributes",
            "write_netcdf", "open_run", "content_digest", "CorruptFileError", "MissingFileError"]
 
 UNIT_NOTE = "reduced units: grain mass 1, lengths in units of the line length's unit, velocities in units of v_max's unit"
@@ -77,6 +77,14 @@ def parameters_from_attributes(attrs):
             value = value.item()  # netCDF gives numpy scalars; the dict holds Python's int, float, str
         resolved[name] = value
     return resolved
+
+
+def seed_set_attributes(run_attrs):
+    """The parameter attributes of a file made from several seeds' runs: those
+    of a run (its ``attrs``) but for the seed, which varies among them."""
+    params = parameters_from_attributes(run_attrs)
+    del params["seed"]
+    return parameter_attributes(params)
 
 
 def describe(result):

@@ -8,6 +8,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..output import seed_set_attributes
+
 
 
 def pooled_histograms(runs):
@@ -37,9 +39,7 @@ def pooled_histograms(runs):
             "c_edge": runs[0]["c_edge"],
         },
     )
-    for key in ("n", "length", "alpha", "boundary", "init", "regularization", "t_c", "delta"):
-        if key in runs[0].attrs:  # t_c and delta are absent unless their regularisation is on
-            ds.attrs[key] = runs[0].attrs[key]
+    ds.attrs.update(seed_set_attributes(runs[0].attrs))
     ds.attrs["regularized_fraction_mean"] = float(np.mean([r.attrs["regularized_fraction"] for r in runs]))
     return ds
 

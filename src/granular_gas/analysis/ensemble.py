@@ -7,7 +7,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from ..output import open_run, parameter_attributes, parameters_from_attributes
+from ..output import open_run, seed_set_attributes
 from .collapse import slow_onset
 
 
@@ -77,9 +77,6 @@ def temperature_series(paths):
         "title": "Temperature series of one (n, alpha) of a granular gas over its seeds",
         "history": "granular_gas.analysis.ensemble.temperature_series of the runs in the attribute 'runs'",
     })
-    # the runs' parameters, as a run file holds them, but for the seed (a coordinate here)
-    params = parameters_from_attributes(ref.attrs)
-    del params["seed"]
-    ds.attrs.update(parameter_attributes(params))
+    ds.attrs.update(seed_set_attributes(ref.attrs))  # the seed is a coordinate here
     ds.attrs["runs"] = json.dumps([str(p) for p in paths])
     return ds
