@@ -57,6 +57,30 @@ def test_every_relative_link_of_the_readme_and_docs_exists():
     assert not broken, broken
 
 
+def test_every_file_the_readme_and_docs_name_in_code_exists():
+    """Paths written as code (`docs/benchmarks/x-run{1,2}.txt`, `bench/floor.py`) rot like links: a renamed
+    or removed file must take its mention with it."""
+    import re
+
+    def expand(path):
+        m = re.search(r"\{([^{}]*)\}", path)
+        if not m:
+            return [path]
+        return [q for alt in m.group(1).split(",") for q in expand(path[: m.start()] + alt + path[m.end():])]
+
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    named, missing = 0, []
+    for page in pages:
+        for target in re.findall(r"`((?:docs|bench|src|tests|workflow)/[^`\s]*)`", page.read_text()):
+            if any(c in target for c in "*<"):  # a pattern, not a file
+                continue
+            for path in expand(target.split(":")[0]):
+                named += 1
+                if not (ROOT / path).exists():
+                    missing.append(f"{page.relative_to(ROOT)}: {target}")
+    assert named > 10 and not missing, missing
+
+
 def test_the_first_screen_quotes_the_recorded_costs():
     # the two commands' costs come from docs/benchmarks/costs.json (bench/record_cost.py:
     # with the machine, its load and the commit), rounded to minutes

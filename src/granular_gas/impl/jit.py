@@ -167,8 +167,8 @@ def jit_call(func):
     """Compile a kernel as a function of its own (``inline="never"`` for numba).
 
     Compiled once, whatever its callers; LLVM then decides at the machine-code
-    level.  The small helpers of scalars (``_u`` alone has about a hundred
-    call sites in the event loop) it inlines into their callers: the same
+    level.  The small helpers of scalars (``_u`` is called at every array
+    access of the event loop) it inlines into their callers: the same
     code as numba's inlining without its compile cost, and scalars carry no
     reference counts.  The branches taken rarely (the tight-pair and wall
     updates) or about once per bucket (flushing the pending entries) stay
