@@ -74,7 +74,7 @@ from .layout import (
     E_NTC, E_NWALL, E_NZERO, E_NZERO_AFTER, E_ORIGIN_HI, E_ORIGIN_LO, E_R_ACC, E_R_COUNT, E_SHIFTS, E_SUMV2,
     E_T_NOW, E_T_STOP, E_TC,
     H, P_ALPHA, P_BOUNDARY, P_CHECK_PERIOD, P_COLLAPSE_RUN, P_REG, P_RENORM_BELOW, P_WALL_ALPHA,
-    REG_CUTOFF, REG_TC, RING,
+    REC_NCOL, REG_CUTOFF, REG_TC, RING, ROW,
     ST_BUDGET, ST_CLOCK, ST_COLD_FULL, ST_COLLAPSE, ST_NO_EVENTS, ST_NONFINITE, ST_RENORM, ST_STUCK, ST_TARGET, ST_TIME,
     T, TL, V, _ST_QUEUE, _ST_REFILL,
 )
@@ -482,6 +482,9 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
     last = rec.shape[0] - 1  # the left grain of slot 0: the seam's, or the wall record
     spill_cap = spill.shape[0]
     prefetch = rec.shape[0] > Q.PREFETCH_ABOVE_SLOTS
+    # flat views: an index is then a shift and an add, not a multiply by a stride
+    recf = rec.reshape(rec.size)
+    rowsf = rows.reshape(rows.size)
 
     t_now = ef[E_T_NOW]
     sumv2 = ef[E_SUMV2]
@@ -556,13 +559,13 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 if overflow:
                     break  # an entry of this bucket or a later one is lost: refill first
             r = cur & mask
-            k = rows[_u(r), 0]
+            k = rowsf[_u(r * ROW + 0)]
             if prefetch and cur != pf_cur:
                 pf_cur = cur
                 # ask now for the records the next bucket will read
                 r1 = (cur + 1) & mask
-                for j in range(1, rows[_u(r1), 0] + 1):
-                    e = rows[_u(r1), j]
+                for j in range(1, rowsf[_u(r1 * ROW + 0)] + 1):
+                    e = rowsf[_u(r1 * ROW + j)]
                     prefetch_row(rec, e)
                     # the event also reads its outer neighbours' records
                     prefetch_row(rec, max(e - 2, 0))
@@ -570,8 +573,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             w = 1
             lim = float(cur + 1)
             for j in range(1, k + 1):
-                e = rows[_u(r), j]
-                te = rec[_u(e), T]
+                e = rowsf[_u(r * ROW + j)]
+                te = recf[_u(e * REC_NCOL + T)]
                 # live: the slot's time still falls into this bucket, i.e.
                 # floor(te / width) <= cur (inf is never live).  Compact over
                 # the stale entries and keep the earliest (time, slot) of all,
@@ -579,7 +582,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 # unpredictable): the store also where it changes nothing.  A
                 # live time is below every stale one (the bucket's end lies
                 # between), so the earliest is live if any entry is.
-                rows[_u(r), w] = e
+                rowsf[_u(r * ROW + w)] = e
                 w += int(te * inv_w < lim)
                 better = (te < tb) | ((te == tb) & (e < s))
                 s ^= (s ^ e) & -int(better)
@@ -587,13 +590,13 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             if s >= 0 and not (tb * inv_w < lim):
                 s = -1  # every entry was stale
                 tb = np.inf
-            rows[_u(r), 0] = w - 1
+            rowsf[_u(r * ROW + 0)] = w - 1
             nentries -= k + 1 - w
             if nspill > 0:
                 w = 0
                 for j in range(nspill):
                     e = spill[_u(j)]
-                    te = rec[_u(e), T]
+                    te = recf[_u(e * REC_NCOL + T)]
                     if te == np.inf:
                         continue
                     fb = Q.bucket(te, cur, inv_w)
@@ -618,7 +621,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
         if s < 0:
             status = _ST_QUEUE
             break
-        t = rec[_u(s), T]
+        t = recf[_u(s * REC_NCOL + T)]
         if t > t_stop:
             t_now = max(t_now, t_stop)
             status = ST_TIME
@@ -633,10 +636,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             # pair (or, for a single grain, the other wall)
             a = 0 if s == 0 else n - 1
             b = a
-            vi = rec[_u(a), V]
+            vi = recf[_u(a * REC_NCOL + V)]
             li = _low_at(_u(a), vi, xref, cold)
             g = -vi if s == 0 else vi  # closing speed (for the zero-time record)
-            tl_a = rec[_u(a), TL]
+            tl_a = recf[_u(a * REC_NCOL + TL)]
             tl_b = tl_a
             n_upd = 2
             # the walls are the record ``last`` of zero velocity (see _left)
@@ -646,7 +649,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             # the gap on the grain's other side moves on to t with the old
             # velocity; the wall's own gap is used up
             g1 = _closing_speed(_u(lu1), _u(u1), n, rec, xref, cold)
-            rec[_u(u1), H] -= g1 * (t - max(rec[_u(lu1), TL], rec[_u(u1), TL]))
+            recf[_u(u1 * REC_NCOL + H)] -= g1 * (t - max(recf[_u(lu1 * REC_NCOL + TL)], recf[_u(u1 * REC_NCOL + TL)]))
         else:
             if s == 0:
                 a = n - 1  # across the seam
@@ -654,10 +657,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             else:
                 a = s - 1
                 b = s
-            va = rec[_u(a), V]
-            vb = rec[_u(b), V]
-            tl_a = rec[_u(a), TL]
-            tl_b = rec[_u(b), TL]
+            va = recf[_u(a * REC_NCOL + V)]
+            vb = recf[_u(b * REC_NCOL + V)]
+            tl_a = recf[_u(a * REC_NCOL + TL)]
+            tl_b = recf[_u(b * REC_NCOL + TL)]
             g = va - vb
             # a tight pair (inside a cluster moving as one): its closing speed
             # and its neighbours' are those of the double-double velocities;
@@ -674,10 +677,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             # the outer gaps move on to t with the old velocities (all loads
             # first: the stores may alias them); with two grains on a ring
             # both outer slots are one and the same
-            v1 = rec[_u(lu1), V]
-            t1 = rec[_u(lu1), TL]
-            v2 = rec[_u(u2), V]
-            t2 = rec[_u(u2), TL]
+            v1 = recf[_u(lu1 * REC_NCOL + V)]
+            t1 = recf[_u(lu1 * REC_NCOL + TL)]
+            v2 = recf[_u(u2 * REC_NCOL + V)]
+            t2 = recf[_u(u2 * REC_NCOL + TL)]
             g1 = v1 - va
             g2 = vb - v2
             la = 0.0
@@ -692,12 +695,12 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 g += la - lb
                 g1 += l1 - la
                 g2 += lb - l2
-            h1 = rec[_u(u1), H] - g1 * (t - max(t1, tl_a))
-            h2 = rec[_u(u2), H] - g2 * (t - max(tl_b, t2))
-            rec[_u(u1), H] = h1
+            h1 = recf[_u(u1 * REC_NCOL + H)] - g1 * (t - max(t1, tl_a))
+            h2 = recf[_u(u2 * REC_NCOL + H)] - g2 * (t - max(tl_b, t2))
+            recf[_u(u1 * REC_NCOL + H)] = h1
             if u2 != u1:
-                rec[_u(u2), H] = h2
-        rec[_u(s), H] = 0.0  # the event's own gap is used up
+                recf[_u(u2 * REC_NCOL + H)] = h2
+        recf[_u(s * REC_NCOL + H)] = 0.0  # the event's own gap is used up
 
         if n_upd == 2:
             elastic = False
@@ -710,9 +713,9 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 elastic = abs(vi) < delta_int
                 if elastic:
                     ncut += 1
-            rec[_u(a), TL] = t
+            recf[_u(a * REC_NCOL + TL)] = t
             nv, nl, dl = _bounce(vi, li, elastic, wall_alpha)
-            rec[_u(a), V] = nv
+            recf[_u(a * REC_NCOL + V)] = nv
             ncold = _set_low(_u(a), nl, nv, ncold, xref, cold)
             loss += dl
             sumv2 += nv * nv - vi * vi
@@ -721,8 +724,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             gn1 = _closing_speed(_u(lu1), _u(u1), n, rec, xref, cold)
             gn2 = gn1
         else:
-            rec[_u(a), TL] = t
-            rec[_u(b), TL] = t
+            recf[_u(a * REC_NCOL + TL)] = t
+            recf[_u(b * REC_NCOL + TL)] = t
             elastic = False
             if reg == REG_TC:
                 elastic = (t - tcoll[_u(a)] < tc_int) or (t - tcoll[_u(b)] < tc_int)
@@ -737,8 +740,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             elastic = elastic or alpha == 1.0
             if elastic:
                 # equal masses exchange velocities: exact, no round-off
-                rec[_u(a), V] = vb
-                rec[_u(b), V] = va
+                recf[_u(a * REC_NCOL + V)] = vb
+                recf[_u(b * REC_NCOL + V)] = va
                 if tight:  # the low parts go with them (else they lapse)
                     ncold = _set_low(_u(a), lb, vb, ncold, xref, cold)
                     ncold = _set_low(_u(b), la, va, ncold, xref, cold)
@@ -764,8 +767,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                     hh = 0.5 * alpha * g
                     nva = c - hh
                     nvb = c + hh
-                rec[_u(a), V] = nva
-                rec[_u(b), V] = nvb
+                recf[_u(a * REC_NCOL + V)] = nva
+                recf[_u(b * REC_NCOL + V)] = nvb
                 sumv2 += (nva * nva + nvb * nvb) - (va * va + vb * vb)
                 loss += loss_coef * g * g
             r_acc += g * g * n / sumv2
@@ -773,8 +776,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             ncoll += 1
             # the outer slots' new closing speeds, for their new times (with
             # two grains on a ring the outer slot is the pair itself)
-            nva = rec[_u(a), V]
-            nvb = rec[_u(b), V]
+            nva = recf[_u(a * REC_NCOL + V)]
+            nvb = recf[_u(b * REC_NCOL + V)]
             gn1 = (nvb if lu1 == b else v1) - nva
             gn2 = nvb - (nva if u2 == a else v2)
             if tight:
@@ -811,7 +814,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                     es[E_NMERGE] += 1
                 merged = True
                 if n_upd == 2:
-                    rec[_u(a), V] = 0.0
+                    recf[_u(a * REC_NCOL + V)] = 0.0
                     cold[_u(ra), C_VL] = 0.0
                     cold[_u(ra), C_VHI] = 0.0
                     loss += nv * nv
@@ -821,8 +824,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                     gn2 = gn1
                 else:
                     m = _merged_velocity(va, la, vb, lb, zg)
-                    rec[_u(a), V] = m
-                    rec[_u(b), V] = m
+                    recf[_u(a * REC_NCOL + V)] = m
+                    recf[_u(b * REC_NCOL + V)] = m
                     cold[_u(ra), C_VL] = 0.0
                     cold[_u(ra), C_VHI] = m
                     cold[_u(rb), C_VL] = 0.0
@@ -873,11 +876,11 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             else:
                 u = u1 if k == 1 else u2
                 # one of the slot's grains was just updated: its gap is at t
-                tn = gap_time(t, rec[_u(u), H], gn1 if k == 1 else gn2)
-            old = rec[_u(u), T]
+                tn = gap_time(t, recf[_u(u * REC_NCOL + H)], gn1 if k == 1 else gn2)
+            old = recf[_u(u * REC_NCOL + T)]
             if tn == old:
                 continue
-            rec[_u(u), T] = tn
+            recf[_u(u * REC_NCOL + T)] = tn
             nfinite += int(tn != np.inf) - int(old != np.inf)
             # (the bucket of inf is inf: beyond every year, and never an old entry's)
             fb = Q.bucket(tn, cur, inv_w)
@@ -894,10 +897,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 pend_cur = cur
                 nentries += 1
                 continue
-            kk = rows[_u(rr), 0]
+            kk = rowsf[_u(rr * ROW + 0)]
             if kk < Q.ROW - 1:
-                rows[_u(rr), kk + 1] = u
-                rows[_u(rr), 0] = kk + 1
+                rowsf[_u(rr * ROW + kk + 1)] = u
+                rowsf[_u(rr * ROW + 0)] = kk + 1
                 nentries += 1
             elif nspill < spill_cap:
                 spill[_u(nspill)] = u
