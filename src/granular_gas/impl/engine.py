@@ -886,8 +886,11 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             fb = Q.bucket(tn, cur, inv_w)
             if fb >= year_end:
                 continue  # beyond this year (or none): the year-end sweep finds it
-            if Q.bucket(old, cur, inv_w) == fb:
-                continue  # the old entry, in the same bucket, stays live
+            xo = old * inv_w
+            if (xo < fb + 1.0) & ((xo >= fb) | (fb == cur)):
+                # the old entry, in the same bucket, stays live (bucket(old)
+                # == fb, told by comparisons instead of a rounding)
+                continue
             rr = np.int64(fb) & mask
             if prefetch and fb > cur and npend < PENDING:
                 prefetch_row(rows, rr)
