@@ -429,6 +429,12 @@ def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
     while True:
         before = es[E_NCOLL] + es[E_NWALL]
         status = _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples, n_target, budget - done, t_stop)
+        if qs[Q.Q_NSPILL] > 0 and status != _ST_REFILL:
+            # the event loop sweeps the spill once per bucket: the queue's
+            # services count entries as a sweep at every pop would
+            w, _ = Q.sweep_spill(rec, spill, qs[Q.Q_NSPILL], qs[Q.Q_CUR], qs[Q.Q_YEAR_END], qf[Q.QF_INV_WIDTH])
+            qs[Q.Q_NENTRIES] -= qs[Q.Q_NSPILL] - w
+            qs[Q.Q_NSPILL] = w
         step = es[E_NCOLL] + es[E_NWALL] - before
         done += step
         idle = 0 if step > 0 else idle + 1
@@ -521,6 +527,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
     pend_cur = cur
     pf_cur = cur - 1  # the bucket whose successor's records were last prefetched
     overflow = False  # a flush found the spill list full
+    sp_bucket = -1  # the bucket whose spill entries are at the spill's front (-1: none yet)
+    nsp_cur = 0  # how many
     full = False  # an event's reschedule found it full
 
     status = ST_BUDGET
@@ -558,6 +566,14 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 npend = 0
                 if overflow:
                     break  # an entry of this bucket or a later one is lost: refill first
+            if nspill > 0 and sp_bucket != cur:
+                # once per bucket: drop the entries of slots whose time is now
+                # inf or beyond the year; the bucket's own go to the front,
+                # where each of its pops looks (not at the whole list)
+                w, nsp_cur = Q.sweep_spill(rec, spill, nspill, cur, year_end, inv_w)
+                nentries -= nspill - w
+                nspill = w
+                sp_bucket = cur
             r = cur & mask
             k = rowsf[_u(r * ROW + 0)]
             if prefetch and cur != pf_cur:
@@ -593,28 +609,27 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
             rowsf[_u(r * ROW + 0)] = w - 1
             nentries -= k + 1 - w
             if nspill > 0:
-                w = 0
-                for j in range(nspill):
+                # the spill's entries of this bucket (see the sweep above)
+                for j in range(nsp_cur):
                     e = spill[_u(j)]
                     te = recf[_u(e * REC_NCOL + T)]
-                    if te == np.inf:
-                        continue
-                    fb = Q.bucket(te, cur, inv_w)
-                    if fb >= year_end:
-                        continue  # beyond the year: the year-end sweep finds it
-                    spill[_u(w)] = e
-                    w += 1
-                    if fb == cur and (te < tb or (te == tb and e < s)):
+                    if Q.bucket(te, cur, inv_w) == cur and (te < tb or (te == tb and e < s)):
                         s = e
                         tb = te
-                nentries -= nspill - w
-                nspill = w
             if s >= 0:
                 break
             cur += 1
             bk_since += 1
-            if cur >= year_end or nentries == 0:
+            if cur >= year_end:
                 break
+            if nentries == nspill:  # the rows are empty: the spill decides whether the year is
+                if nspill > 0:
+                    w, nsp_cur = Q.sweep_spill(rec, spill, nspill, cur, year_end, inv_w)
+                    nentries -= nspill - w
+                    nspill = w
+                    sp_bucket = cur
+                if nentries == 0:
+                    break
         if overflow:
             status = _ST_REFILL
             break
@@ -907,6 +922,10 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 nentries += 1
             elif nspill < spill_cap:
                 spill[_u(nspill)] = u
+                if fb == cur and sp_bucket == cur:  # among the bucket's own, at the front
+                    spill[_u(nspill)] = spill[_u(nsp_cur)]
+                    spill[_u(nsp_cur)] = u
+                    nsp_cur += 1
                 nspill += 1
                 nentries += 1
             else:

@@ -87,6 +87,35 @@ def _push(s, b, rows, spill, qs):
 
 
 @jit_call
+def sweep_spill(rec, spill, nspill, cur, year_end, inv_w):
+    """Drop the spill entries whose slot's time is inf or beyond the year, and
+    move those of bucket ``cur`` to the front; ``(entries kept, of them in cur)``.
+
+    The event loop sweeps once per bucket, not at every pop: between sweeps
+    it looks only at the front, and it sweeps before every decision that
+    counts the entries (whether the queue is empty, and on leaving), so that
+    every count it acts on is the one a sweep at every pop would give.
+    """
+    w = 0
+    front = 0
+    for j in range(nspill):
+        e = spill[j]
+        t = rec[e, T]
+        if t == np.inf:
+            continue
+        fb = bucket(t, cur, inv_w)
+        if fb >= year_end:
+            continue  # beyond the year: the year-end sweep finds it
+        spill[w] = e
+        if fb == cur:
+            spill[w] = spill[front]
+            spill[front] = e
+            front += 1
+        w += 1
+    return w, front
+
+
+@jit_call
 def refill(rec, rows, spill, qs, qf):
     """Empty the queue and refill this year from the slot times; O(slots + buckets)."""
     m = rows.shape[0]
