@@ -233,6 +233,8 @@ def readme_block(paths, root=None):
         for r in runs:
             row = next(x for x in r["rows"] if x["case"] == case)
             vals.append(statistics.median(row[key]) if row.get(key) else None)
+        if all(v is None for v in vals):
+            return vals, "(the tree has no ring)"
         return vals, ", ".join("-" if v is None else fmt(v) for v in vals)
 
     for case in [c[0] for c in SPEED_CASES] + ["clustered"]:

@@ -105,9 +105,18 @@ def measured_numbers(text, parameters):
 
 
 def _outside_block(text):
-    i, j = text.find(report.BEGIN[: report.BEGIN.index("(")]), text.find(report.END)
-    assert 0 <= i < j, "the README's results markers"
-    return text[:i] + text[j + len(report.END):]
+    """``text`` without its generated blocks: the results (from results/summaries) and the speed figures
+    (from the benchmark records, tests/test_readme.py)."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "bench"))
+    import bench_engine
+
+    for begin, end in ((report.BEGIN, report.END), (bench_engine.README_BEGIN, bench_engine.README_END)):
+        i, j = text.find(begin[: begin.index("(")]), text.find(end)
+        assert 0 <= i < j, f"the README's markers {begin[:20]}..."
+        text = text[:i] + text[j + len(end):]
+    return text
 
 
 def _comments(path):

@@ -20,14 +20,6 @@ def test_readme_shows_the_figures_command_first():
         assert (ROOT / "docs" / "figures" / f"{name}.png").exists()
 
 
-def _outside_results_block(text):
-    from granular_gas import report
-
-    i, j = text.find(report.BEGIN[: report.BEGIN.index("(")]), text.find(report.END)
-    assert 0 <= i < j
-    return text[:i] + text[j + len(report.END):]
-
-
 def test_readme_is_a_front_page():
     # the manual lives in docs/, every number in docs/results.md: the README,
     # its generated table of headline numbers included, stays one page
@@ -105,3 +97,51 @@ def test_the_testing_page_states_the_worker_count_pyproject_sets():
     workers = int(re.search(r"-n (\d+)", addopts).group(1))
     words = {2: "two", 3: "three", 4: "four"}[workers]
     assert f"the whole suite on {words}\npytest-xdist workers" in (ROOT / "docs" / "testing.md").read_text()
+
+
+def _bench_engine():
+    import sys
+
+    sys.path.insert(0, str(ROOT / "bench"))
+    import bench_engine
+
+    return bench_engine
+
+
+def test_the_speed_block_is_generated_from_the_records_it_names():
+    # the speed figures' home is the benchmark records (bench_engine.py --json, with their machine and
+    # load); the README's block is bench_engine.py --readme's rendering of the records it names
+    import re
+
+    bench = _bench_engine()
+    text = (ROOT / "README.md").read_text()
+    i, j = text.index(bench.README_BEGIN), text.index(bench.README_END) + len(bench.README_END)
+    paths = re.findall(r"`(docs/benchmarks/[^`]+\.json)`", text[i:j])
+    assert len(paths) >= 2, "two runs in a row"
+    assert text[i:j] == bench.readme_block(paths), "README speed block stale: python bench/bench_engine.py --readme " + " ".join(paths)
+
+
+def _record(tree_1e4, floor_1e4, small_s):
+    return {
+        "machine": {"cpu": "CPU X", "cores": 2, "python": "3.11", "commit": "abc", "date": "2026-01-01", "load": [0.5, 0.5, 0.5]},
+        "rows": [{"case": "1e4", "n": 10**4, "engine_over_tree": [tree_1e4] * 3, "engine_over_floor": [floor_1e4] * 3},
+                 {"case": "clustered", "n": 10**5, "engine_over_floor": [2.0] * 3}],
+        "small": {"median_s": small_s}, "compile": {"compile_s": 10.0, "load_s": 1.0},
+    }
+
+
+def test_the_speed_block_marks_a_target_met_only_where_every_run_meets_it(tmp_path):
+    import json
+
+    bench = _bench_engine()
+    (tmp_path / "a.json").write_text(json.dumps(_record(2.1, 1.4, 0.001)))
+    (tmp_path / "b.json").write_text(json.dumps(_record(1.9, 1.45, 0.0025)))
+    block = bench.readme_block(["a.json", "b.json"], root=tmp_path).splitlines()
+    row = next(line for line in block if line.startswith("| n = 1e+04"))
+    assert "| 2.10, 1.90 | ≥ 2 ✗ | 1.40, 1.45 | ≤ 1.5 ✓ | 29%, 31% |" in row, row
+    clustered = next(line for line in block if "clustered" in line)
+    assert "| (the tree has no ring) |  | 2.00, 2.00 | ≤ 1.5 ✗ | 50%, 50% |" in clustered, clustered
+    small = next(line for line in block if line.startswith("| small call"))
+    assert "1.00 ms, 2.50 ms | ≤ 2 ms ✗" in small, small
+    assert block[0] == bench.README_BEGIN and block[-1] == bench.README_END
+    assert "CPU X (2 cores; load average 0.5, 0.5 at their starts), commit abc" in "\n".join(block)

@@ -86,6 +86,10 @@ from .prefetch import prefetch_row
 # about 2**-50 of a year (a year is about n events); moving at every year
 # would buy two bits for a sweep of the cold records every year.
 ORIGIN_YEARS = 4.0
+# The spill list is swept once per bucket (see _events); tests that run the
+# kernels uncompiled set this to sweep at every pop, the plain rule, and
+# compare the runs.
+SWEEP_AT_EVERY_POP = False
 # Queue services in a row without an event before advance() gives up.
 IDLE_SERVICES = 4
 # At large n a new entry for a later bucket waits in a small buffer while
@@ -566,7 +570,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 npend = 0
                 if overflow:
                     break  # an entry of this bucket or a later one is lost: refill first
-            if nspill > 0 and sp_bucket != cur:
+            if nspill > 0 and (sp_bucket != cur or SWEEP_AT_EVERY_POP):
                 # once per bucket: drop the entries of slots whose time is now
                 # inf or beyond the year; the bucket's own go to the front,
                 # where each of its pops looks (not at the whole list)
