@@ -41,6 +41,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import textwrap
 import time
 
 import numpy as np
@@ -222,9 +223,12 @@ def readme_block(paths, root=None):
     first = runs[0]["machine"]
     loads = ", ".join(f"{r['machine']['load'][0]:.1f}" for r in runs)
     lines = [README_BEGIN, "",
-             f"`python bench/bench_engine.py`, {len(runs)} runs in a row on {first['cpu']} ({first['cores']} cores; load "
-             f"average {loads} at their starts), commit {first['commit']}, {first['date']}. Ratios are medians over rounds "
-             "that alternate engine, tree and floor in one process; one value per run:", "",
+             textwrap.fill(f"`python bench/bench_engine.py`, {len(runs)} runs in a row on {first['cpu']} ({first['cores']} "
+                           f"cores; load average {loads} at their starts), commit {first['commit']}, {first['date']}. Ratios "
+                           "are medians over rounds that alternate the engine, a tuned tournament tree of the same model "
+                           "(`bench/tree.py`) and the engine's floor (its own event sequence replayed without a queue, "
+                           "`bench/floor.py`) in one process; one value per run:",
+                           width=100, break_on_hyphens=False), "",
              "| case | engine / strong tree | target | engine / floor (time) | target | queue's share of an event |",
              "|---|---|---|---|---|---|"]
 
@@ -256,8 +260,8 @@ def readme_block(paths, root=None):
     comp = ", ".join(f"{r['compile']['compile_s']:.1f} s" for r in runs)
     load = ", ".join(f"{r['compile']['load_s']:.2f} s" for r in runs)
     lines.append(f"| kernels: compile from an empty cache; load from it | {comp}; {load} | | | | |")
-    lines += ["", "Records: " + ", ".join(f"`{p}`" for p in paths) + ". What the columns are: "
-              "[docs/performance.md](docs/performance.md).", "", README_END]
+    lines += ["", textwrap.fill("Records: " + ", ".join(f"`{p}`" for p in paths) + ". What the columns are: "
+                                "[docs/performance.md](docs/performance.md).", width=100, break_on_hyphens=False), "", README_END]
     return "\n".join(lines)
 
 

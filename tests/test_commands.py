@@ -68,13 +68,15 @@ CHECKS = [
     (r"^granular-gas (simulate .* --out run\.nc|show run\.nc( .*)?)$", "engine-block"),
     (r"^python -m pytest( .*)?$", "collect"),
     (r"^python bench/\S+\.py$", "help"),
+    (r"^python bench/bench_engine\.py --readme RUN1\.json RUN2\.json$", "speed-block"),
     (r"^profiles/slurm/local-cluster\.sh start\|status\|stop$", "cluster-status"),
 ]
 # setup: what .ci/run does on a fresh machine (tests/test_readme.py checks it runs
 # the README's line); placeholder: a pattern the page fills in with a file name.
-NOT_RUN_HERE = {"setup", "placeholder", "report", "scene", "engine-block"}
+NOT_RUN_HERE = {"setup", "placeholder", "report", "scene", "engine-block", "speed-block"}
 # kinds run for real by another test
-ELSEWHERE = {"report": "test_report.py", "scene": "test_adding_a_scene.py", "engine-block": "test_examples.py"}
+ELSEWHERE = {"report": "test_report.py", "scene": "test_adding_a_scene.py", "engine-block": "test_examples.py",
+             "speed-block": "test_readme.py"}
 
 
 def how(cmd):
@@ -101,6 +103,8 @@ def test_the_commands_run_elsewhere_are_run_by_their_tests():
             assert '"--report"' in (ROOT / "tests" / ELSEWHERE["report"]).read_text(), (page, cmd)
         elif how(cmd) == "scene":  # the scene fixture runs each of the page's quick-preset commands
             assert cmd in test_adding_a_scene.page_commands(), (page, cmd)
+        elif how(cmd) == "speed-block":  # test_readme renders the README's speed block as --readme does
+            assert "bench.readme_block(paths)" in (ROOT / "tests" / ELSEWHERE["speed-block"]).read_text(), (page, cmd)
         elif how(cmd) == "engine-block":  # test_examples runs the README's engine block, command by command
             block = [" ".join(line.split("#")[0].split()) for line in engine_block.replace("\\\n", " ").splitlines()]
             assert any(line.startswith(cmd) for line in block), (page, cmd, block)

@@ -144,4 +144,4 @@ def test_the_speed_block_marks_a_target_met_only_where_every_run_meets_it(tmp_pa
     small = next(line for line in block if line.startswith("| small call"))
     assert "1.00 ms, 2.50 ms | ≤ 2 ms ✗" in small, small
     assert block[0] == bench.README_BEGIN and block[-1] == bench.README_END
-    assert "CPU X (2 cores; load average 0.5, 0.5 at their starts), commit abc" in "\n".join(block)
+    assert "CPU X (2 cores; load average 0.5, 0.5 at their starts), commit abc" in " ".join(" ".join(block).split())

@@ -12,7 +12,10 @@ Layout, chosen for cache lines rather than pointers:
 * entries are validated lazily: an entry is live if its slot's current time
   still falls into the row's bucket, so rescheduling never searches for the
   old entry, and rescheduling within a bucket costs nothing;
-* a full row spills into one shared list, scanned only while non-empty;
+* a full row spills into one shared list; while it is non-empty the event
+  loop sweeps it once per bucket (dropping the entries that cannot be due
+  this year, the bucket's own moved to its front) and looks only at the
+  front between sweeps (:func:`sweep_spill`);
 * events beyond the year are not stored at all: when a year ends, one sweep
   over the slot times (O(slots), once per about ``slots`` events) brings in
   the next year's events.  The engine may move the clock's origin to "now"
