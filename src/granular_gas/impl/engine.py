@@ -888,14 +888,13 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
         # -- reschedule: the event's own slot has no event now (the grains
         # recede), its neighbouring slots get new times
         full = False
-        for k in range(n_upd):
-            if k == 0:
-                u = s
-                tn = np.inf
-            else:
-                u = u1 if k == 1 else u2
-                # one of the slot's grains was just updated: its gap is at t
-                tn = gap_time(t, recf[_u(u * REC_NCOL + H)], gn1 if k == 1 else gn2)
+        # the event's own slot: its time was t (finite), and inf is in no bucket
+        recf[_u(s * REC_NCOL + T)] = np.inf
+        nfinite -= 1
+        for k in range(1, n_upd):
+            u = u1 if k == 1 else u2
+            # one of the slot's grains was just updated: its gap is at t
+            tn = gap_time(t, recf[_u(u * REC_NCOL + H)], gn1 if k == 1 else gn2)
             old = recf[_u(u * REC_NCOL + T)]
             if tn == old:
                 continue
