@@ -436,7 +436,7 @@ def advance(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
         if qs[Q.Q_NSPILL] > 0 and status != _ST_REFILL:
             # the event loop sweeps the spill once per bucket: the queue's
             # services count entries as a sweep at every pop would
-            w, _ = Q.sweep_spill(rec, spill, qs[Q.Q_NSPILL], qs[Q.Q_CUR], qs[Q.Q_YEAR_END], qf[Q.QF_INV_WIDTH])
+            w, _, _ = Q.sweep_spill(rec, spill, qs[Q.Q_NSPILL], qs[Q.Q_CUR], qs[Q.Q_YEAR_END], qf[Q.QF_INV_WIDTH])
             qs[Q.Q_NENTRIES] -= qs[Q.Q_NSPILL] - w
             qs[Q.Q_NSPILL] = w
         step = es[E_NCOLL] + es[E_NWALL] - before
@@ -533,6 +533,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
     overflow = False  # a flush found the spill list full
     sp_bucket = -1  # the bucket whose spill entries are at the spill's front (-1: none yet)
     nsp_cur = 0  # how many
+    sp_later = -np.inf  # no other spill entry is due before this bucket (-inf: not known)
     full = False  # an event's reschedule found it full
 
     status = ST_BUDGET
@@ -566,17 +567,24 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
         tb = np.inf
         while True:
             if npend > 0 and cur > pend_cur:
+                before = nspill
                 nspill, overflow = _flush(npend, pend_slot, pend_row, rows, spill, nspill)
                 npend = 0
+                if nspill != before:
+                    sp_later = -np.inf  # entries of unknown buckets went to the spill
                 if overflow:
                     break  # an entry of this bucket or a later one is lost: refill first
             if nspill > 0 and (sp_bucket != cur or SWEEP_AT_EVERY_POP):
-                # once per bucket: drop the entries of slots whose time is now
-                # inf or beyond the year; the bucket's own go to the front,
-                # where each of its pops looks (not at the whole list)
-                w, nsp_cur = Q.sweep_spill(rec, spill, nspill, cur, year_end, inv_w)
-                nentries -= nspill - w
-                nspill = w
+                if cur >= sp_later or SWEEP_AT_EVERY_POP:
+                    # once per bucket, from the earliest one a spill entry can
+                    # be due in: drop the entries of slots whose time is now
+                    # inf or beyond the year; the bucket's own go to the
+                    # front, where each of its pops looks (not at the whole list)
+                    w, nsp_cur, sp_later = Q.sweep_spill(rec, spill, nspill, cur, year_end, inv_w)
+                    nentries -= nspill - w
+                    nspill = w
+                else:
+                    nsp_cur = 0  # none is due in this bucket
                 sp_bucket = cur
             r = cur & mask
             k = rowsf[_u(r * ROW + 0)]
@@ -628,7 +636,7 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 break
             if nentries == nspill:  # the rows are empty: the spill decides whether the year is
                 if nspill > 0:
-                    w, nsp_cur = Q.sweep_spill(rec, spill, nspill, cur, year_end, inv_w)
+                    w, nsp_cur, sp_later = Q.sweep_spill(rec, spill, nspill, cur, year_end, inv_w)
                     nentries -= nspill - w
                     nspill = w
                     sp_bucket = cur
@@ -929,6 +937,8 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                     spill[_u(nspill)] = spill[_u(nsp_cur)]
                     spill[_u(nsp_cur)] = u
                     nsp_cur += 1
+                else:
+                    sp_later = min(sp_later, fb)
                 nspill += 1
                 nentries += 1
             else:

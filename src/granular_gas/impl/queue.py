@@ -92,15 +92,19 @@ def _push(s, b, rows, spill, qs):
 @jit_call
 def sweep_spill(rec, spill, nspill, cur, year_end, inv_w):
     """Drop the spill entries whose slot's time is inf or beyond the year, and
-    move those of bucket ``cur`` to the front; ``(entries kept, of them in cur)``.
+    move those of bucket ``cur`` to the front; ``(entries kept, of them in cur,
+    earliest bucket of the others)`` (inf: none).
 
-    The event loop sweeps once per bucket, not at every pop: between sweeps
-    it looks only at the front, and it sweeps before every decision that
-    counts the entries (whether the queue is empty, and on leaving), so that
-    every count it acts on is the one a sweep at every pop would give.
+    The event loop sweeps once per bucket, not at every pop, and only from
+    the earliest bucket an entry can be due in (a slot whose time moves to
+    another bucket gets a new entry there): between sweeps it looks only at
+    the front.  It sweeps before every decision that counts the entries
+    (whether the queue is empty, and on leaving), so that every count it
+    acts on is the one a sweep at every pop would give.
     """
     w = 0
     front = 0
+    later = np.inf
     for j in range(nspill):
         e = spill[j]
         t = rec[e, T]
@@ -114,8 +118,10 @@ def sweep_spill(rec, spill, nspill, cur, year_end, inv_w):
             spill[w] = spill[front]
             spill[front] = e
             front += 1
+        else:
+            later = min(later, fb)
         w += 1
-    return w, front
+    return w, front, later
 
 
 @jit_call
