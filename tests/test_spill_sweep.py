@@ -4,7 +4,8 @@ The event loop sweeps the calendar queue's spill list (entries of full rows)
 once per bucket and looks only at the bucket's own entries between sweeps;
 ``engine.SWEEP_AT_EVERY_POP`` restores the plain rule, a sweep at every pop.
 The claim: runs are the same bit for bit, because every decision that counts
-entries sees the count the plain rule gives.  Both rules run here as plain
+entries sees the count the plain rule gives (but the spill's capacity, see
+the last test).  Both rules run here as plain
 Python (``NUMBA_DISABLE_JIT=1``, in subprocesses: the flag and the row size
 are frozen into compiled kernels) with rows of 3 entries instead of 15, so
 that rows overflow on a few grains, and the runs are compared byte for byte
@@ -20,8 +21,6 @@ import os
 import subprocess
 import sys
 from pathlib import Path
-
-import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
@@ -200,7 +199,10 @@ def test_the_sweep_once_per_bucket_runs_as_the_sweep_at_every_pop():
     assert any(a["dry_years"] > 0 for a in lazy)
 
 
-@pytest.mark.xfail(strict=True, reason="the spill's capacity counts the stale entries a sweep at every pop would have "
-                   "dropped: the sweep once per bucket refills where the plain rule does not")
 def test_stale_entries_do_not_fill_the_spill():
+    # the one decision whose count the sweep once per bucket does not make
+    # equal by construction is the refill when the spill (n + 64 entries)
+    # is full: the two rules keep different stale entries between sweeps.
+    # Here they had filled it, and the runs parted, until each pop dropped
+    # the front's entries whose slot has left the bucket
     _compare(CAPACITY, len(CASES))

@@ -620,14 +620,29 @@ def _events(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, samples
                 tb = np.inf
             rowsf[_u(r * ROW + 0)] = w - 1
             nentries -= k + 1 - w
-            if nspill > 0:
-                # the spill's entries of this bucket (see the sweep above)
+            if nsp_cur > 0:
+                # the spill's entries of this bucket (see the sweep above); one
+                # whose slot has left the bucket goes (the move made a new
+                # entry, unless the time is inf or beyond the year), or a
+                # collapse's bursts would pile them up here
+                w = 0
                 for j in range(nsp_cur):
                     e = spill[_u(j)]
                     te = recf[_u(e * REC_NCOL + T)]
-                    if Q.bucket(te, cur, inv_w) == cur and (te < tb or (te == tb and e < s)):
-                        s = e
-                        tb = te
+                    if Q.bucket(te, cur, inv_w) == cur:
+                        spill[_u(w)] = e
+                        w += 1
+                        if te < tb or (te == tb and e < s):
+                            s = e
+                            tb = te
+                gone = nsp_cur - w
+                if gone > 0:
+                    # the last entries of the rest fill the gap
+                    for j in range(min(gone, nspill - nsp_cur)):
+                        spill[_u(w + j)] = spill[_u(nspill - 1 - j)]
+                    nspill -= gone
+                    nentries -= gone
+                    nsp_cur = w
             if s >= 0:
                 break
             cur += 1
