@@ -66,6 +66,7 @@ CLUSTER_PRE_TAU = 100.0
 CLUSTER_EVENTS = 4 * 10**6
 TREE_TARGET = {10**3: 1.0, 10**4: 2.0, 10**5: 2.0, 10**6: 2.0}  # engine / tree, issue 25
 FLOOR_TARGET = {10**4: 1.5}  # engine / floor
+CLUSTER_FLOOR_TARGET = 1.5  # engine / floor on the clustered case
 SMALL_TARGET_MS = 2.0
 
 
@@ -251,7 +252,7 @@ def readme_block(paths, root=None):
         clustered = case == "clustered"
         label = f"n = {n:.0e}, ring with cutoff, clustered" if clustered else f"n = {n:.0e}, walls"
         tree_target = "" if clustered or n not in TREE_TARGET else f"≥ {TREE_TARGET[n]:g} {_mark(all(v is not None and v >= TREE_TARGET[n] for v in tree))}"
-        floor_limit = 1.5 if clustered else FLOOR_TARGET.get(n)
+        floor_limit = CLUSTER_FLOOR_TARGET if clustered else FLOOR_TARGET.get(n)
         floor_target = "" if floor_limit is None else f"≤ {floor_limit:g} {_mark(all(v <= floor_limit for v in floor))}"
         lines.append(f"| {label} | {tree_text} | {tree_target} | {floor_text} | {floor_target} | {share_text} |")
     small = [1e3 * r["small"]["median_s"] for r in runs]
@@ -316,7 +317,7 @@ def speed_main(args):
             verdicts.append(f"engine/floor at {n:.0e} {m:.2f} {'<=' if m <= FLOOR_TARGET[n] else '>'} {FLOOR_TARGET[n]}")
         if r["case"] == "clustered":
             m = statistics.median(eof)
-            verdicts.append(f"engine/floor clustered {m:.2f} {'<=' if m <= 1.5 else '>'} 1.5")
+            verdicts.append(f"engine/floor clustered {m:.2f} {'<=' if m <= CLUSTER_FLOOR_TARGET else '>'} {CLUSTER_FLOOR_TARGET}")
     print()
     for r in rows:
         fc = r["floor_counts"]
