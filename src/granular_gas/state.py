@@ -157,7 +157,8 @@ class KernelState:
 
     def renormalise(self):
         """Bring the internal temperature back to about 1 by a power of two (exact);
-        False if that is impossible because every grain is at rest."""
+        False if that is impossible because every grain is at rest (on a ring:
+        moves with the centre of mass)."""
         exact = self.close_epoch()
         if exact <= 0.0:
             return False
@@ -168,7 +169,11 @@ class KernelState:
             engine.shift_velocities(float(np.mean(self.v)), self.ef[layout.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
             exact = sum_squares(self.v)
             self.ef[layout.E_SUMV2] = exact
-        k = int(round(-0.5 * math.log2(exact / self.n)))
+            if exact <= 0.0:
+                return False  # every grain moves with the centre of mass: none collides again
+        q = exact / self.n
+        # (for a subnormal sum, exact / n may round to 0)
+        k = int(round(-0.5 * (math.log2(q) if q > 0.0 else math.log2(exact) - math.log2(self.n))))
         engine.renormalise(k, self.rec, self.tcoll, self.cold, self.qf, self.ef, self.es)
         if self.ring:
             self.reschedule()

@@ -60,8 +60,12 @@ MAX_RETUNE = 64.0
 # estimate_width looks at about this many slots.
 WIDTH_SAMPLE = 1 << 16
 # The width never falls below t_now * MIN_WIDTH_REL, so that bucket indices
-# stay far inside the int64 range.
+# stay far inside the int64 range, nor below MIN_WIDTH, so that 1/width is
+# finite: in an inelastic collapse the gaps, and the event times with them,
+# shrink to the bottom of the double range (a subnormal width has an infinite
+# inverse, which puts every event into bucket inf: the queue finds none).
 MIN_WIDTH_REL = 2.0**-50
+MIN_WIDTH = 2.0**-1020
 
 
 @jit_call
@@ -165,11 +169,9 @@ def _rebuild(width, t_now, rec, rows, spill, qs, qf):
 
 @jit
 def _clamp_width(width, t_now):
-    lo = t_now * MIN_WIDTH_REL
+    lo = max(t_now * MIN_WIDTH_REL, MIN_WIDTH)
     if not (width > lo):
-        width = lo
-    if not (width > 0.0):
-        width = 2.0**-1000
+        width = lo  # also for a nan width
     return width
 
 
