@@ -62,3 +62,22 @@ def test_wall_losses_follow_wall_alpha():
     ds = gg.simulate(n=50, length=50.0, alpha=1.0, wall_alpha=0.5, tau_end=200, record_tau=[0, 200])
     assert ds.ln_T.values[-1] < ds.ln_T.values[0]
     assert ds.attrs["energy_ledger_error"] < 1e-12
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [dict(n=2, alpha=0.1, boundary="walls", seed=15), dict(n=4, alpha=0.1, boundary="walls", seed=29),
+     dict(n=4, alpha=0.1, boundary="periodic", seed=29), dict(n=10, alpha=0.5, boundary="periodic", seed=75)],
+)
+def test_a_run_that_comes_to_rest_closes_every_epoch_of_its_ledger(kw):
+    # the renormalisation that finds every grain at rest closes the last
+    # epoch; the run's end must not close it again from the epoch's old start,
+    # which reported an epoch error of exactly 1 (all of its energy
+    # unaccounted for).  Such runs come to rest by the merges past a continued
+    # collapse, whose velocity (the pair's mean on a grid 2**-52 of the
+    # zero-time run's first closing speed) leaves real epoch errors: these
+    # cases give 0.008-0.5, far below the initial energy (the run's ledger)
+    a = gg.simulate(length=float(kw["n"]), on_collapse="continue", max_events=200_000, **kw).attrs
+    assert a["status"] == "no_more_collisions" and a["final_ln_T"] == -math.inf
+    assert a["energy_ledger_epoch_error_max"] < 0.9
+    assert a["energy_ledger_error"] < 1e-12

@@ -161,6 +161,7 @@ class KernelState:
         moves with the centre of mass)."""
         exact = self.close_epoch()
         if exact <= 0.0:
+            self.epoch_start = exact  # the epoch is closed: the run's last close has none to check
             return False
         if self.ring:
             # momentum is conserved, so its round-off drift would be scaled up
@@ -170,6 +171,7 @@ class KernelState:
             exact = sum_squares(self.v)
             self.ef[layout.E_SUMV2] = exact
             if exact <= 0.0:
+                self.epoch_start = exact
                 return False  # every grain moves with the centre of mass: none collides again
         q = exact / self.n
         # (for a subnormal sum, exact / n may round to 0)
