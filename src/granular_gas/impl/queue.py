@@ -66,6 +66,8 @@ WIDTH_SAMPLE = 1 << 16
 # inverse, which puts every event into bucket inf: the queue finds none).
 MIN_WIDTH_REL = 2.0**-50
 MIN_WIDTH = 2.0**-1020
+# The year's sweep goes through the slots in blocks of this many (see _push_due).
+SWEEP_BLOCK = 256
 
 
 @jit_call
@@ -91,6 +93,37 @@ def _push(s, b, rows, spill, qs):
         spill[ns] = s
         qs[Q_NSPILL] = ns + 1
     qs[Q_NENTRIES] += 1
+
+
+@jit
+def _push_due(rec, rows, spill, qs, cur, inv_w, lo, hi):
+    """Push every slot whose bucket lies in ``[lo, hi)``, in slot order;
+    ``(nan times, finite times, whether the spill list filled first)``.
+
+    Two passes per block of ``SWEEP_BLOCK`` slots: one without branches
+    collects the slots to push (whether a slot has an event, and whether it
+    falls into the range, are coin tosses that a branch predictor loses at
+    every other slot; inf and nan fall into no range), one pushes them.
+    """
+    ns = rec.shape[0]
+    nnan = 0
+    nfinite = 0
+    found = np.empty(SWEEP_BLOCK, dtype=np.int64)
+    for start in range(0, ns, SWEEP_BLOCK):
+        nf = 0
+        for s in range(start, min(start + SWEEP_BLOCK, ns)):
+            t = rec[s, T]
+            nnan += int(t != t)
+            nfinite += int(t < np.inf)  # (nan < inf is false)
+            fb = bucket(t, cur, inv_w)
+            found[nf] = s
+            nf += int((fb >= lo) & (fb < hi))
+        for j in range(nf):
+            s = found[j]
+            if qs[Q_NSPILL] >= spill.shape[0]:
+                return nnan, nfinite, True
+            _push(s, np.int64(bucket(rec[s, T], cur, inv_w)), rows, spill, qs)
+    return nnan, nfinite, False
 
 
 @jit_call
@@ -138,22 +171,10 @@ def refill(rec, rows, spill, qs, qf):
     qs[Q_NENTRIES] = 0
     cur = qs[Q_CUR]
     qs[Q_YEAR_END] = cur + m
-    inv_w = qf[QF_INV_WIDTH]
-    nfinite = 0
-    nnan = 0
-    for s in range(rec.shape[0]):
-        t = rec[s, T]
-        if t == np.inf:
-            continue
-        if t != t:
-            nnan += 1  # never due: the engine stops on it
-            continue
-        nfinite += 1
-        fb = bucket(t, cur, inv_w)
-        if fb < cur + m:
-            _push(s, np.int64(fb), rows, spill, qs)
+    # (the spill list holds every slot: it cannot fill here)
+    nnan, nfinite, _ = _push_due(rec, rows, spill, qs, cur, qf[QF_INV_WIDTH], cur, cur + m)
     qs[Q_NFINITE] = nfinite
-    qs[Q_NNAN] = nnan
+    qs[Q_NNAN] = nnan  # never due: the engine stops on them
 
 
 @jit
@@ -251,21 +272,10 @@ def new_year(t_now, rec, rows, spill, qs, qf):
     cur = qs[Q_CUR]
     new_end = cur + m
     qs[Q_YEAR_END] = new_end
-    inv_w = qf[QF_INV_WIDTH]
-    nnan = 0
-    for s in range(rec.shape[0]):
-        t = rec[s, T]
-        if t == np.inf:
-            continue
-        if t != t:
-            nnan += 1
-            continue
-        fb = bucket(t, cur, inv_w)
-        if old_end <= fb < new_end:
-            if qs[Q_NSPILL] >= spill.shape[0]:
-                refill(rec, rows, spill, qs, qf)
-                return
-            _push(s, np.int64(fb), rows, spill, qs)
+    nnan, _, full = _push_due(rec, rows, spill, qs, cur, qf[QF_INV_WIDTH], old_end, new_end)
+    if full:
+        refill(rec, rows, spill, qs, qf)
+        return
     qs[Q_NNAN] = nnan
     if qs[Q_NENTRIES] == 0 and qs[Q_NFINITE] > 0:
         # every pending event lies beyond the new year as well: rather than
