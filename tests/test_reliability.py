@@ -45,7 +45,7 @@ def small_run(**kw):
     [
         (dict(n=1000, length=1000.0, init="gaussian", v_max=1e308), "v_max", "sqrt(1.8e308 / (4 n))"),
         (dict(n=1000, length=1000.0, init="uniform", v_max=1e308), "v_max", "at most 2.12e+152 at n = 1000"),
-        (dict(x0=[0.0, 1.0], v0=[1e308, 0.0], length=2.0), "v0", "sqrt(1.8e308 / (4 n))"),
+        (dict(x0=[0.0, 1.0], v0=[1e308, 0.0], length=2.0), "v0", "the sum of v0^2 is at most 1.8e308 / 4"),
         (dict(n=1000, length=1e308), "length", "1.8e308 / 4"),
         (dict(n=1000, length=1e-300), "length", "n * 2^-969"),
         (dict(n=10, length=10.0, v_max=1e150, t_end=1e300, tau_end=None), "t_end", "float range"),

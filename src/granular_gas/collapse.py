@@ -54,6 +54,7 @@ clock's precision (see docs/collapse-onsets.md).
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import pandas as pd
@@ -76,6 +77,17 @@ def initial_collision_frequency(n, length, v_max=1.0, init="uniform"):
     if init == "gaussian":
         return rho * 2.0 * (v / math.sqrt(3.0)) / math.sqrt(math.pi)
     raise ValueError(f"init must be 'uniform' or 'gaussian'; got {init!r}")
+
+
+def _ln_initial_collision_frequency(n, length, v_max, init):
+    """ln of :func:`initial_collision_frequency`, in logs: the product under- or
+    overflows where L and v_max lie near the ends of the float range (-inf at v_max = 0)."""
+    if init not in ("uniform", "gaussian"):
+        initial_collision_frequency(n, length, v_max, init)  # raises, naming init
+    if not v_max > 0:
+        return -math.inf
+    shape = 2.0 / 3.0 if init == "uniform" else 2.0 / math.sqrt(3.0 * math.pi)
+    return math.log(n) - math.log(length) + math.log(v_max) + math.log(shape)
 
 
 def _log_interval_time(dtau, a, b):
@@ -128,19 +140,21 @@ def clock_ratio(tau, ln_T, t=None, ln_t=None, *, omega0, span=SPAN, zero_time=No
     clock did not move at all), ``ratio``, and, with ``zero_time`` (cumulative
     zero-time collisions at the records), ``zero_time_per_grain`` in the window.
     """
-    return pd.DataFrame(_windows(*_records(tau, ln_T, t, ln_t, zero_time), omega0, span), columns=COLUMNS)
+    with np.errstate(divide="ignore"):
+        ln_omega0 = float(np.log(omega0))
+    return pd.DataFrame(_windows(*_records(tau, ln_T, t, ln_t, zero_time), ln_omega0, span), columns=COLUMNS)
 
 
 COLUMNS = ["tau_start", "tau_end", "t_start", "ln_ratio", "ratio", "zero_time_per_grain"]
 
 
-def _windows(tau, ln_T, ln_t, z, omega0, span):
+def _windows(tau, ln_T, ln_t, z, ln_omega0, span):
     """:func:`clock_ratio`'s columns as a dict of arrays, from :func:`_records`' arrays
-    (no pandas: every run is judged, and a small call's table would cost more than the run)."""
+    and ln omega0 (no pandas: every run is judged, and a small call's table would cost more than the run)."""
     if not _one_window(tau, span):
         return {c: np.empty(0) for c in COLUMNS}
     l = ln_T - ln_T[0]
-    seg = _log_interval_time(np.diff(tau), l[:-1], l[1:]) - math.log(omega0)
+    seg = _log_interval_time(np.diff(tau), l[:-1], l[1:]) - ln_omega0
     # cumulative ln of dt_hom from record 0 (log-sum-exp, stable)
     cum = np.concatenate([[-np.inf], np.logaddexp.accumulate(seg)])
     ends = np.searchsorted(tau, tau + span * (1 - 1e-12), side="left")
@@ -178,7 +192,13 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
     """
     if omega0 is None:
         omega0 = initial_collision_frequency(n, length, v_max, init)
-    table = _windows(*_records(tau, ln_T, t, ln_t, zero_time), omega0, span)
+        # where the product left the normal float range, its log from the logs
+        normal = sys.float_info.min <= omega0 <= sys.float_info.max
+        ln_omega0 = math.log(omega0) if normal else _ln_initial_collision_frequency(n, length, v_max, init)
+    else:
+        with np.errstate(divide="ignore"):
+            ln_omega0 = float(np.log(omega0))
+    table = _windows(*_records(tau, ln_T, t, ln_t, zero_time), ln_omega0, span)
     result = {
         "detected": False, "judged": False, "onset_tau": None, "onset_t": None, "detected_tau": None,
         "max_ratio": math.nan, "max_ratio_tau": math.nan, "zero_time_after_onset": None,

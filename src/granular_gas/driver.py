@@ -315,8 +315,13 @@ class Run:
                 self._record_collapse()
                 if p.on_collapse == "stop":
                     self.status = "collapsed"
+            elif status == layout.ST_NO_EVENTS and st.approaching():
+                # a collision is due but its time is beyond the float range
+                self.status = "non_finite"
             else:
                 self.status = KERNEL_ENDS.get(status)
+            if self.status is None and not st.clock_finite():
+                self.status = "non_finite"  # the clock left the float range: physical time is lost
             if INTERRUPT.is_set():
                 raise RunInterrupted(f"interrupted at tau = {st.tau():.6g} (granular_gas.driver.INTERRUPT is set)")
             now = time.perf_counter()

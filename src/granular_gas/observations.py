@@ -72,11 +72,15 @@ def snapshot(h, xu, n, length, ring):
 
 def restart_state(x, v, ring):
     """Final positions and velocities as a valid ``x0``, ``v0``: on a ring the
-    list starts at the grain nearest 0, so that positions increase."""
+    list starts at the grain nearest 0, so that positions increase.
+
+    Grains in contact may overlap by round-off (a gap of -1e-16 of L closes
+    at once): such a grain is put at its left neighbour's position, so that
+    the positions never decrease (unchanged where they do not)."""
     if ring:
         first = int(np.argmin(x))
         x, v = np.roll(x, -first), np.roll(v, -first)
-    return x, v
+    return np.maximum.accumulate(x), v
 
 
 def scaled_velocities(v):

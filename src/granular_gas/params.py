@@ -222,13 +222,7 @@ class RunParameters:
             fail("x0", "finite", "non-finite values")
         if not np.all(np.isfinite(v0)):
             fail("v0", "finite", "non-finite values")
-        v_hi = math.sqrt(FLOAT_MAX / (4.0 * x0.size)) / 2.0
-        if np.max(np.abs(v0)) > v_hi:
-            fail(
-                "v0", f"at most {v_hi:.3g} in magnitude (sqrt(1.8e308 / (4 n)) / 2 at n = {x0.size}: "
-                "the sum of v^2, also after a ring removes the mean velocity, stays in the float range)",
-                f"max |v0| = {float(np.max(np.abs(v0))):.3g}",
-            )
+        self._check_speeds(v0)
         hi = "L]" if self.boundary == "walls" else "L)"
         if np.any(x0 < 0) or np.any(x0 > self.length) or (self.boundary == "periodic" and np.any(x0 >= self.length)):
             fail("x0", f"inside [0, {hi} with L = length = {self.length}", "values outside")
@@ -239,6 +233,28 @@ class RunParameters:
         object.__setattr__(self, "x0", x0)
         object.__setattr__(self, "v0", v0)
         object.__setattr__(self, "n", int(x0.size))
+
+    def _check_speeds(self, v0):
+        """The sum of v0^2 (on a ring of v0 - mean(v0), the velocities the run
+        works with) at most 1.8e308 / 4, the bound of a drawn start: a run only
+        lowers it, so that every final state (``final_state``) restarts."""
+        n = v0.size
+        ring = self.boundary == "periodic"
+        speed = float(np.max(np.abs(v0)))
+        if ring and speed > FLOAT_MAX / (4.0 * n):
+            fail("v0", f"at most {FLOAT_MAX / (4.0 * n):.3g} in magnitude on a ring (1.8e308 / (4 n) at n = {n}: the "
+                 "mean velocity, which the ring removes, stays in the float range)", f"max |v0| = {speed:.3g}")
+        if speed == 0.0:
+            return
+        u = v0 / speed
+        if ring:
+            u = u - np.mean(u)
+        total = float(np.sum(u * u))  # in units of speed^2, which may overflow
+        limit = math.sqrt(FLOAT_MAX / 4.0) / speed
+        if total > limit * limit:
+            what = "the sum of (v0 - mean(v0))^2" if ring else "the sum of v0^2"
+            fail("v0", f"such that {what} is at most 1.8e308 / 4 = {FLOAT_MAX / 4.0:.3g} (twice the kinetic energy "
+                 "stays a factor 4 inside the float range, as a drawn start's)", f"{what} = {total:.3g} x {speed:.3g}^2")
 
     # -- description -----------------------------------------------------
     def as_dict(self):

@@ -30,7 +30,7 @@ STATUS_MESSAGES = {
     "tau_unreachable": "tau cannot advance: a single grain has no neighbour to collide with",
     "event_budget": "stopped after max_events events",
     "wall_time": "stopped at the wall-clock budget wall_time",
-    "non_finite": "stopped: a velocity, gap or event time is not finite (inf or nan; check v_max and the initial state)",
+    "non_finite": "stopped: a velocity, gap, event time or the clock is not finite (inf or nan; check v_max and the initial state, and a length near the float range, over which the times of slow pairs leave it)",
     "queue_stuck": "stopped: internal error, the event queue found no event although some are pending (please report)",
 }
 

@@ -104,7 +104,22 @@ class KernelState:
         """Natural log of the physical time, exact at any magnitude (-inf at t = 0)."""
         if t_int is None and self.t_final is not None:
             return math.log(self.t_final) if self.t_final > 0 else -math.inf
-        return engine.ln_time(self._absolute(t_int), self.k)
+        t = self._absolute(t_int)
+        if t != t:
+            return math.nan  # a clock that left the float range (a non_finite run): unknown, not t = 0
+        return engine.ln_time(t, self.k)
+
+    def clock_finite(self):
+        """Whether the clock (its origin and now) is a finite time: it leaves the
+        float range where physical time times the internal speed scale does."""
+        return math.isfinite(self._absolute()) and math.isfinite(self.ef[layout.E_T_NOW])
+
+    def approaching(self):
+        """Whether some pair (or an end grain and its wall) is closing: a
+        collision is due, though the kernel may have found no finite time for it
+        (a gap near the float range over a slow closing speed)."""
+        t = self.ef[layout.E_T_NOW]
+        return any(engine._slot_now(s, t, self.rec, self.xref, self.cold)[1] > 0.0 for s in range(self.rec.shape[0]))
 
     def reschedule(self):
         """Schedule every slot's next event from now and rebuild the queue."""
@@ -175,6 +190,8 @@ class KernelState:
         # (for a subnormal sum, exact / n may round to 0)
         k = int(round(-0.5 * (math.log2(q) if q > 0.0 else math.log2(exact) - math.log2(self.n))))
         engine.renormalise(k, self.rec, self.tcoll, self.cold, self.qf, self.ef, self.es)
+        # from the physical values (the kernel's scaling is exact but for an under- or overflow)
+        self.ef[layout.E_TC], self.ef[layout.E_DELTA] = layout.regularisation_scales(self.p, self.k)
         if self.ring:
             self.reschedule()
         self.epoch_start = self.ef[layout.E_SUMV2]

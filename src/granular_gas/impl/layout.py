@@ -240,12 +240,29 @@ def allocate(params, rec, k0, renorm_below):
     es[E_CLOCK_NEXT] = np.iinfo(np.int64).max  # no clock samples unless the caller asks for them
     with np.errstate(over="ignore", invalid="ignore"):  # a non-finite start ends the run at once
         ef[E_SUMV2] = sum_squares(rec[:n, V])
-    ef[E_TC] = math.ldexp(params.t_c, -k0) if params.t_c else 0.0
+    ef[E_TC], ef[E_DELTA] = regularisation_scales(params, k0)
     # the stop time lives in the kernel's state (origin 0 now), moved and scaled with the clock
     ef[E_T_STOP] = math.ldexp(params.t_end, -k0) if params.t_end is not None else np.inf
-    ef[E_DELTA] = math.ldexp(params.delta, k0) if params.delta else 0.0
     clock_samples = np.zeros((CLOCK_BUFFER, CK_NCOL))
     return Arrays(rec, tcoll, xref, cold, rows, spill, qs, qf, ef, es, pf, pk, clock_samples)
+
+
+def regularisation_scales(params, k):
+    """``(t_c, delta)`` of ``params`` in the internal units of exponent ``k`` (0 where unused).
+
+    A delta beyond the float range in these units is inf (every collision is
+    below it), as a t_c would be; one below it is 0 until the gas has cooled
+    to it: the caller sets both again from the physical values at every
+    renormalisation, so neither is lost to an underflow on the way.
+    """
+    return _ldexp(params.t_c, -k) if params.t_c else 0.0, _ldexp(params.delta, k) if params.delta else 0.0
+
+
+def _ldexp(x, k):
+    try:
+        return math.ldexp(x, k)
+    except OverflowError:
+        return math.inf
 
 
 def grow_cold(cold, n):
