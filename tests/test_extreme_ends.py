@@ -9,7 +9,8 @@ range; final states at the top of the v_max range, or of a collapsed ring
 (round-off overlaps), were refused as a restart; and on a line near the top
 of the length range event times and the clock left the float range, which
 ended runs as ``no_more_collisions`` while grains still moved, or with a NaN
-clock under ``event_budget``.
+clock under ``event_budget``.  An explicit start (a restart) was judged for a
+slow collapse by v_max, which it does not use, instead of by its speeds.
 """
 
 import math
@@ -66,6 +67,26 @@ def test_the_slow_collapse_judgement_does_not_depend_on_the_units():
         a = gg.simulate(n=20, alpha=0.5, tau_end=50, length=length, v_max=v_max).attrs
         assert a["events"] == base["events"]
         assert a["slow_collapse_detected"] == 1 and a["slow_collapse_tau"] == base["slow_collapse_tau"]
+
+
+@pytest.mark.parametrize("scale", [1.0, 2.0**-100, 2.0**100])
+def test_an_explicit_start_is_judged_by_its_own_speeds(scale):
+    # the drawn start of that run given as x0, v0 (scaled by a power of two: the
+    # same run): v_max, unused then, said 1 and the judgement missed the collapse
+    # at the slow scale and put its onset at tau 0 at the fast one
+    base = gg.simulate(n=20, alpha=0.5, tau_end=50).attrs
+    rng = np.random.default_rng(0)  # the draws of seed 0 (simulate's docstring): positions, then velocities
+    x = np.sort(rng.uniform(0.0, 1.0, 20))
+    v = rng.uniform(-1.0, 1.0, 20)
+    a = gg.simulate(x0=x, v0=v * scale, alpha=0.5, tau_end=50).attrs
+    assert a["events"] == base["events"]
+    assert a["slow_collapse_detected"] == 1 and a["slow_collapse_tau"] == base["slow_collapse_tau"]
+
+
+def test_a_start_without_relative_motion_is_not_judged():
+    a = gg.simulate(x0=[0.2, 0.4, 0.6], v0=[0.7, 0.7, 0.7], alpha=0.5, max_events=2000).attrs
+    assert a["slow_collapse_detected"] == 0
+    assert a["slow_collapse_criterion"].startswith("not judged: the start has no relative motion")
 
 
 # -- every final state restarts -------------------------------------------------------------

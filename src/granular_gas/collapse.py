@@ -90,6 +90,22 @@ def _ln_initial_collision_frequency(n, length, v_max, init):
     return math.log(n) - math.log(length) + math.log(v_max) + math.log(shape)
 
 
+def _ln_state_collision_frequency(n, length, v):
+    """ln of (n/L) <|v_i - v_j|> over the pairs of the velocities ``v`` of a
+    given start (x0, v0), in logs; -inf where no two differ."""
+    v = np.asarray(v, dtype=float)
+    speed = float(np.max(np.abs(v))) if v.size else 0.0
+    if v.size < 2 or speed == 0.0:
+        return -math.inf
+    u = np.sort(v / speed)
+    k = np.arange(u.size, dtype=float)
+    # sum over pairs i < j of u_j - u_i, from the sorted values
+    mean = float(np.sum(u * (2.0 * k - (u.size - 1)))) / (0.5 * u.size * (u.size - 1))
+    if not mean > 0.0:
+        return -math.inf
+    return math.log(n) - math.log(length) + math.log(speed) + math.log(mean)
+
+
 def _log_interval_time(dtau, a, b):
     """ln of integral over an interval of length dtau of exp(-l/2), l linear from a to b."""
     d = 0.5 * (b - a)
@@ -151,7 +167,7 @@ COLUMNS = ["tau_start", "tau_end", "t_start", "ln_ratio", "ratio", "zero_time_pe
 def _windows(tau, ln_T, ln_t, z, ln_omega0, span):
     """:func:`clock_ratio`'s columns as a dict of arrays, from :func:`_records`' arrays
     and ln omega0 (no pandas: every run is judged, and a small call's table would cost more than the run)."""
-    if not _one_window(tau, span):
+    if not _one_window(tau, span) or not math.isfinite(ln_omega0):
         return {c: np.empty(0) for c in COLUMNS}
     l = ln_T - ln_T[0]
     seg = _log_interval_time(np.diff(tau), l[:-1], l[1:]) - ln_omega0
@@ -177,7 +193,7 @@ def _windows(tau, ln_T, ln_t, z, ln_omega0, span):
 
 
 def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, init="uniform", omega0=None,
-                         zero_time=None, threshold=THRESHOLD, onset_level=ONSET_LEVEL, span=SPAN):
+                         zero_time=None, threshold=THRESHOLD, onset_level=ONSET_LEVEL, span=SPAN, ln_omega0=None):
     """Whether the physical clock stalled while tau ran; a dict.
 
     Keys: ``detected`` (bool), ``judged`` (False where the series is
@@ -188,9 +204,12 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
     window above ``threshold``), ``max_ratio`` and ``max_ratio_tau`` (over the
     whole run), ``zero_time_after_onset`` (zero-time collisions from the onset
     to the end, if ``zero_time`` is given), ``criterion`` (a readable
-    summary) and the parameters used.
+    summary) and the parameters used.  ``ln_omega0``, its log, may be given
+    instead of ``omega0`` (where it leaves the float range).
     """
-    if omega0 is None:
+    if ln_omega0 is not None:
+        omega0 = math.exp(ln_omega0) if ln_omega0 < 709.0 else math.inf
+    elif omega0 is None:
         omega0 = initial_collision_frequency(n, length, v_max, init)
         # where the product left the normal float range, its log from the logs
         normal = sys.float_info.min <= omega0 <= sys.float_info.max
@@ -205,6 +224,10 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
         "threshold": float(threshold), "onset_level": float(onset_level), "span": float(span), "omega0": float(omega0),
         "criterion": f"clock ratio dt_hom/dt over {span:g} tau > {threshold:g} (onset: ratio > {onset_level:g})",
     }
+    if not math.isfinite(ln_omega0):
+        result["criterion"] = (f"not judged: the start has no relative motion, so no homogeneous gas to compare the "
+                               f"clock with ({result['criterion']})")
+        return result
     if table["ln_ratio"].size == 0:
         covered = 0.0
         taus = np.asarray(tau, float)
@@ -249,8 +272,10 @@ def judge(clock, params):
     judge), and where detected ``slow_collapse_tau``/``slow_collapse_t``
     (the clock onset).
     """
+    # an explicit start (a restart) is judged by its own speeds, not by v_max (unused then)
+    ln_omega0 = None if params.x0 is None else _ln_state_collision_frequency(params.n, params.length, params.v0)
     found = detect_slow_collapse(clock["tau"], clock["ln_T"], ln_t=clock["ln_t"], n=params.n, length=params.length,
-                                 v_max=params.v_max, init=params.init, zero_time=clock["zero_time"])
+                                 v_max=params.v_max, init=params.init, zero_time=clock["zero_time"], ln_omega0=ln_omega0)
     attrs = {
         "slow_collapse_detected": int(found["detected"]),
         "slow_collapse_criterion": f"{found['criterion']}; on the run's clock sampled every {clock['step_tau']:g} tau",
