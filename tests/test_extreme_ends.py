@@ -127,6 +127,8 @@ def test_moving_grains_whose_next_event_is_beyond_the_float_range_are_not_at_res
     a = gg.simulate(n=n, length=LENGTH_MAX, boundary=boundary, max_events=1000).attrs
     assert math.isfinite(a["final_ln_T"])  # the grains move
     assert a["status"] in ("non_finite", "event_budget"), a["status"]
+    # the velocities are finite: the energy ledger is closed on them
+    assert a["energy_ledger_error"] < 1e-12
 
 
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])

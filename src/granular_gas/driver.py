@@ -333,7 +333,8 @@ class Run:
                 self.progress = report(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}")
         self.run_seconds = time.perf_counter() - start
         self.cpu_seconds = time.thread_time() - cpu_start
-        st.close_epoch(finite=self.status != "non_finite")
+        # a run stopped as non_finite may still have finite velocities (its event times or clock left the float range)
+        st.close_epoch(finite=self.status != "non_finite" or bool(np.all(np.isfinite(st.v))))
         self.clock.finish(st.ncoll, st)
         if st.ring:
             st.momentum_drift()
