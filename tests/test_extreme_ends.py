@@ -127,8 +127,17 @@ def test_moving_grains_whose_next_event_is_beyond_the_float_range_are_not_at_res
     a = gg.simulate(n=n, length=LENGTH_MAX, boundary=boundary, max_events=1000).attrs
     assert math.isfinite(a["final_ln_T"])  # the grains move
     assert a["status"] in ("non_finite", "event_budget"), a["status"]
+    # a clock beyond the float range is unknown, not t = 0 or infinite
+    assert math.isfinite(a["final_ln_t"]) or (a["status"] == "non_finite" and math.isnan(a["final_ln_t"]))
     # the velocities are finite: the energy ledger is closed on them
     assert a["energy_ledger_error"] < 1e-12
+
+
+def test_a_clock_that_overflows_to_inf_is_not_read_as_an_infinite_time():
+    # ten grains near the top of the length range: the clock's origin passes 1.8e308
+    a = gg.simulate(n=10, length=LENGTH_MAX, alpha=0.5, wall_alpha=1.0, seed=1, regularization="cutoff", delta=0.1,
+                    max_events=200_000).attrs
+    assert a["status"] == "non_finite" and math.isnan(a["final_ln_t"])
 
 
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])

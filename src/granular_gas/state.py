@@ -105,8 +105,8 @@ class KernelState:
         if t_int is None and self.t_final is not None:
             return math.log(self.t_final) if self.t_final > 0 else -math.inf
         t = self._absolute(t_int)
-        if t != t:
-            return math.nan  # a clock that left the float range (a non_finite run): unknown, not t = 0
+        if not math.isfinite(t):
+            return math.nan  # a clock that left the float range (a non_finite run): unknown, neither 0 nor inf
         return engine.ln_time(t, self.k)
 
     def clock_finite(self):
