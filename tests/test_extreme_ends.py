@@ -150,3 +150,24 @@ def test_a_clock_that_leaves_the_float_range_ends_the_run_as_non_finite(boundary
         assert not a["final_ln_t"] == -math.inf
     else:
         assert math.isfinite(a["final_ln_t"])
+
+
+# -- the energy ledger of a run that ends at rest ------------------------------------------
+def test_closing_an_epoch_twice_books_nothing_the_second_time():
+    from granular_gas.driver import Run
+
+    run = Run(gg.RunParameters(n=10, alpha=0.5, max_events=1000))
+    run.execute()  # its end closes the last epoch
+    state = run.state
+    worst, lost = state.ledger_epoch_max, state.lost_fraction
+    state.close_epoch()
+    assert state.ledger_epoch_max == worst and state.lost_fraction == lost
+
+
+def test_a_ring_that_comes_to_rest_does_not_report_its_last_epoch_as_unbooked():
+    # the renormalisation that finds every grain at rest closes the epoch, and the
+    # run's end closed it again against its stale start: an epoch error of exactly 1
+    a = gg.simulate(n=5, length=5.0, alpha=0.1, seed=3, boundary="periodic", on_collapse="continue",
+                    max_events=100_000).attrs
+    assert a["status"] == "no_more_collisions" and a["final_ln_T"] == -math.inf
+    assert a["energy_ledger_epoch_error_max"] < 0.5

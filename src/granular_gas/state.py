@@ -162,6 +162,7 @@ class KernelState:
         self.lost_fraction += math.ldexp(loss / self.sumv2_0, scale) if self.sumv2_0 > 0 else 0.0
         self.ef[layout.E_SUMV2] = exact
         self.ef[layout.E_LOSS] = 0.0
+        self.epoch_start = exact  # a next epoch starts here (also if no renormalisation follows: at rest)
         return exact
 
     def momentum_drift(self):
@@ -184,6 +185,7 @@ class KernelState:
             engine.shift_velocities(float(np.mean(self.v)), self.ef[layout.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
             exact = sum_squares(self.v)
             self.ef[layout.E_SUMV2] = exact
+            self.epoch_start = exact  # the removed drift is no loss of the next epoch
             if exact <= 0.0:
                 return False  # every grain moves with the centre of mass: none collides again
         q = exact / self.n
