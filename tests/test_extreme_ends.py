@@ -171,3 +171,16 @@ def test_a_ring_that_comes_to_rest_does_not_report_its_last_epoch_as_unbooked():
                     max_events=100_000).attrs
     assert a["status"] == "no_more_collisions" and a["final_ln_T"] == -math.inf
     assert a["energy_ledger_epoch_error_max"] < 0.5
+
+
+def test_a_record_at_a_collision_that_takes_nearly_all_the_energy_is_exact():
+    # two grains meeting at alpha = 1e-6 keep 1e-12 of their energy; the running
+    # sum of v^2 then carries the round-off of the 2 it had (2e-5 of what is left),
+    # and the record at that collision was taken before the renormalisation that
+    # recomputes it
+    ds = gg.simulate(x0=[0.25, 0.5], v0=[1.0, -1.0], alpha=1e-6, wall_alpha=1.0, max_events=100,
+                     record_tau=[0, 1, 2], snapshot_tau=[0, 1, 2])
+    for j, tau in enumerate(ds["snapshot_tau"].values):
+        v = ds["v"].values[j]
+        exact = math.log(float(np.mean(v * v)))
+        assert abs(float(ds["ln_T"].sel(tau=tau)) - exact) < 1e-12, tau

@@ -280,6 +280,11 @@ class Run:
             n_now = st.ncoll
             while next_point < len(points) and points[next_point] <= n_now:
                 if points[next_point] == n_now:
+                    if st.ef[layout.E_SUMV2] < RENORM_BELOW * self.n:
+                        # the kernel stops at an observation point before the renormalisation the
+                        # same collision asks for; its running sum of v^2 then carries the round-off
+                        # of a collision that took nearly all the energy (1e-4 of T at alpha 1e-6)
+                        st.renormalise()
                     self._observe(n_now, plan[points[next_point]])
                 next_point += 1
             if n_now >= self.clock.next:
