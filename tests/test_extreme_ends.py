@@ -184,3 +184,15 @@ def test_a_record_at_a_collision_that_takes_nearly_all_the_energy_is_exact():
         v = ds["v"].values[j]
         exact = math.log(float(np.mean(v * v)))
         assert abs(float(ds["ln_T"].sel(tau=tau)) - exact) < 1e-12, tau
+
+
+def test_ring_positions_fold_into_the_open_interval():
+    # the pair collapses across the seam: a position just below 0 folded to
+    # L - 1e-16 L rounded to L itself, outside [0, L), and the final state did
+    # not restart
+    length = 1e-280
+    ds = gg.simulate(x0=[5e-281, 5e-281], v0=[1.0, 1e-300], length=length, boundary="periodic", alpha=1e-6,
+                     regularization="cutoff", delta=0.001, max_events=20_000, final_state=True, snapshot_tau=[0, 10])
+    for x in (ds["x_final"].values, ds["x"].values):
+        assert np.all((x >= 0.0) & (x < length))
+    gg.simulate(x0=ds["x_final"].values, v0=ds["v_final"].values, length=length, boundary="periodic", max_events=10)

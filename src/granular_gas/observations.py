@@ -55,7 +55,12 @@ def unwrapped_positions(h, n, length, ring, x_cm):
 
 def fold(x, length, ring):
     """Positions on a ring folded into [0, L); with walls unchanged."""
-    return np.mod(x, length) if ring else x
+    if not ring:
+        return x
+    y = np.mod(x, length)
+    # a position just below 0 folds to L - 1e-16 L, which may round to L itself: that is 0
+    y[y >= length] = 0.0
+    return y
 
 
 def snapshot(h, xu, n, length, ring):
