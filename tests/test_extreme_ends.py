@@ -137,7 +137,7 @@ def test_a_clock_that_overflows_to_inf_is_not_read_as_an_infinite_time():
     # ten grains near the top of the length range: the clock's origin passes 1.8e308
     a = gg.simulate(n=10, length=LENGTH_MAX, alpha=0.5, wall_alpha=1.0, seed=1, regularization="cutoff", delta=0.1,
                     max_events=200_000).attrs
-    assert a["status"] == "non_finite" and math.isnan(a["final_ln_t"])
+    assert a["status"] == "non_finite" and math.isnan(a["final_ln_t"]) and math.isnan(a["final_t"])
 
 
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])

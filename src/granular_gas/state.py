@@ -95,8 +95,11 @@ class KernelState:
         """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
         if t_int is None and self.t_final is not None:
             return self.t_final
+        t = self._absolute(t_int)
+        if not math.isfinite(t):
+            return math.nan  # the internal clock overflowed (a non_finite run): unknown, as ln_time says
         try:
-            return math.ldexp(self._absolute(t_int), self.k)
+            return math.ldexp(t, self.k)
         except OverflowError:
             return math.inf
 
