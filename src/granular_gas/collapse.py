@@ -54,6 +54,7 @@ clock's precision (see docs/collapse-onsets.md).
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import pandas as pd
@@ -76,6 +77,33 @@ def initial_collision_frequency(n, length, v_max=1.0, init="uniform"):
     if init == "gaussian":
         return rho * 2.0 * (v / math.sqrt(3.0)) / math.sqrt(math.pi)
     raise ValueError(f"init must be 'uniform' or 'gaussian'; got {init!r}")
+
+
+def _ln_initial_collision_frequency(n, length, v_max, init):
+    """ln of :func:`initial_collision_frequency`, in logs: the product under- or
+    overflows where L and v_max lie near the ends of the float range (-inf at v_max = 0)."""
+    if init not in ("uniform", "gaussian"):
+        initial_collision_frequency(n, length, v_max, init)  # raises, naming init
+    if not v_max > 0:
+        return -math.inf
+    shape = 2.0 / 3.0 if init == "uniform" else 2.0 / math.sqrt(3.0 * math.pi)
+    return math.log(n) - math.log(length) + math.log(v_max) + math.log(shape)
+
+
+def _ln_state_collision_frequency(n, length, v):
+    """ln of (n/L) <|v_i - v_j|> over the pairs of the velocities ``v`` of a
+    given start (x0, v0), in logs; -inf where no two differ."""
+    v = np.asarray(v, dtype=float)
+    speed = float(np.max(np.abs(v))) if v.size else 0.0
+    if v.size < 2 or speed == 0.0:
+        return -math.inf
+    u = np.sort(v / speed)
+    k = np.arange(u.size, dtype=float)
+    # sum over pairs i < j of u_j - u_i, from the sorted values
+    mean = float(np.sum(u * (2.0 * k - (u.size - 1)))) / (0.5 * u.size * (u.size - 1))
+    if not mean > 0.0:
+        return -math.inf
+    return math.log(n) - math.log(length) + math.log(speed) + math.log(mean)
 
 
 def _log_interval_time(dtau, a, b):
@@ -128,19 +156,21 @@ def clock_ratio(tau, ln_T, t=None, ln_t=None, *, omega0, span=SPAN, zero_time=No
     clock did not move at all), ``ratio``, and, with ``zero_time`` (cumulative
     zero-time collisions at the records), ``zero_time_per_grain`` in the window.
     """
-    return pd.DataFrame(_windows(*_records(tau, ln_T, t, ln_t, zero_time), omega0, span), columns=COLUMNS)
+    with np.errstate(divide="ignore"):
+        ln_omega0 = float(np.log(omega0))
+    return pd.DataFrame(_windows(*_records(tau, ln_T, t, ln_t, zero_time), ln_omega0, span), columns=COLUMNS)
 
 
 COLUMNS = ["tau_start", "tau_end", "t_start", "ln_ratio", "ratio", "zero_time_per_grain"]
 
 
-def _windows(tau, ln_T, ln_t, z, omega0, span):
+def _windows(tau, ln_T, ln_t, z, ln_omega0, span):
     """:func:`clock_ratio`'s columns as a dict of arrays, from :func:`_records`' arrays
-    (no pandas: every run is judged, and a small call's table would cost more than the run)."""
-    if not _one_window(tau, span):
+    and ln omega0 (no pandas: every run is judged, and a small call's table would cost more than the run)."""
+    if not _one_window(tau, span) or not math.isfinite(ln_omega0):
         return {c: np.empty(0) for c in COLUMNS}
     l = ln_T - ln_T[0]
-    seg = _log_interval_time(np.diff(tau), l[:-1], l[1:]) - math.log(omega0)
+    seg = _log_interval_time(np.diff(tau), l[:-1], l[1:]) - ln_omega0
     # cumulative ln of dt_hom from record 0 (log-sum-exp, stable)
     cum = np.concatenate([[-np.inf], np.logaddexp.accumulate(seg)])
     ends = np.searchsorted(tau, tau + span * (1 - 1e-12), side="left")
@@ -163,7 +193,7 @@ def _windows(tau, ln_T, ln_t, z, omega0, span):
 
 
 def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, init="uniform", omega0=None,
-                         zero_time=None, threshold=THRESHOLD, onset_level=ONSET_LEVEL, span=SPAN):
+                         zero_time=None, threshold=THRESHOLD, onset_level=ONSET_LEVEL, span=SPAN, ln_omega0=None):
     """Whether the physical clock stalled while tau ran; a dict.
 
     Keys: ``detected`` (bool), ``judged`` (False where the series is
@@ -174,17 +204,30 @@ def detect_slow_collapse(tau, ln_T, t=None, ln_t=None, *, n, length, v_max=1.0, 
     window above ``threshold``), ``max_ratio`` and ``max_ratio_tau`` (over the
     whole run), ``zero_time_after_onset`` (zero-time collisions from the onset
     to the end, if ``zero_time`` is given), ``criterion`` (a readable
-    summary) and the parameters used.
+    summary) and the parameters used.  ``ln_omega0``, its log, may be given
+    instead of ``omega0`` (where it leaves the float range).
     """
-    if omega0 is None:
+    if ln_omega0 is not None:
+        omega0 = math.exp(ln_omega0) if ln_omega0 < 709.0 else math.inf
+    elif omega0 is None:
         omega0 = initial_collision_frequency(n, length, v_max, init)
-    table = _windows(*_records(tau, ln_T, t, ln_t, zero_time), omega0, span)
+        # where the product left the normal float range, its log from the logs
+        normal = sys.float_info.min <= omega0 <= sys.float_info.max
+        ln_omega0 = math.log(omega0) if normal else _ln_initial_collision_frequency(n, length, v_max, init)
+    else:
+        with np.errstate(divide="ignore"):
+            ln_omega0 = float(np.log(omega0))
+    table = _windows(*_records(tau, ln_T, t, ln_t, zero_time), ln_omega0, span)
     result = {
         "detected": False, "judged": False, "onset_tau": None, "onset_t": None, "detected_tau": None,
         "max_ratio": math.nan, "max_ratio_tau": math.nan, "zero_time_after_onset": None,
         "threshold": float(threshold), "onset_level": float(onset_level), "span": float(span), "omega0": float(omega0),
         "criterion": f"clock ratio dt_hom/dt over {span:g} tau > {threshold:g} (onset: ratio > {onset_level:g})",
     }
+    if not math.isfinite(ln_omega0):
+        result["criterion"] = (f"not judged: the start has no relative motion, so no homogeneous gas to compare the "
+                               f"clock with ({result['criterion']})")
+        return result
     if table["ln_ratio"].size == 0:
         covered = 0.0
         taus = np.asarray(tau, float)
@@ -229,8 +272,10 @@ def judge(clock, params):
     judge), and where detected ``slow_collapse_tau``/``slow_collapse_t``
     (the clock onset).
     """
+    # an explicit start (a restart) is judged by its own speeds, not by v_max (unused then)
+    ln_omega0 = None if params.x0 is None else _ln_state_collision_frequency(params.n, params.length, params.v0)
     found = detect_slow_collapse(clock["tau"], clock["ln_T"], ln_t=clock["ln_t"], n=params.n, length=params.length,
-                                 v_max=params.v_max, init=params.init, zero_time=clock["zero_time"])
+                                 v_max=params.v_max, init=params.init, zero_time=clock["zero_time"], ln_omega0=ln_omega0)
     attrs = {
         "slow_collapse_detected": int(found["detected"]),
         "slow_collapse_criterion": f"{found['criterion']}; on the run's clock sampled every {clock['step_tau']:g} tau",

@@ -280,6 +280,11 @@ class Run:
             n_now = st.ncoll
             while next_point < len(points) and points[next_point] <= n_now:
                 if points[next_point] == n_now:
+                    if st.ef[layout.E_SUMV2] < RENORM_BELOW * self.n:
+                        # the kernel stops at an observation point before the renormalisation the
+                        # same collision asks for; its running sum of v^2 then carries the round-off
+                        # of a collision that took nearly all the energy (1e-4 of T at alpha 1e-6)
+                        st.renormalise()
                     self._observe(n_now, plan[points[next_point]])
                 next_point += 1
             if n_now >= self.clock.next:
@@ -315,8 +320,13 @@ class Run:
                 self._record_collapse()
                 if p.on_collapse == "stop":
                     self.status = "collapsed"
+            elif status == layout.ST_NO_EVENTS and st.approaching():
+                # a collision is due but its time is beyond the float range
+                self.status = "non_finite"
             else:
                 self.status = KERNEL_ENDS.get(status)
+            if self.status is None and not st.clock_finite():
+                self.status = "non_finite"  # the clock left the float range: physical time is lost
             if INTERRUPT.is_set():
                 raise RunInterrupted(f"interrupted at tau = {st.tau():.6g} (granular_gas.driver.INTERRUPT is set)")
             now = time.perf_counter()
@@ -328,7 +338,8 @@ class Run:
                 self.progress = report(f"granular-gas: tau={st.tau():.4g} ln T={st.ln_temperature():.6g} collisions/s={rate:.3g}")
         self.run_seconds = time.perf_counter() - start
         self.cpu_seconds = time.thread_time() - cpu_start
-        st.close_epoch(finite=self.status != "non_finite")
+        # a run stopped as non_finite may still have finite velocities (its event times or clock left the float range)
+        st.close_epoch(finite=self.status != "non_finite" or bool(np.all(np.isfinite(st.v))))
         self.clock.finish(st.ncoll, st)
         if st.ring:
             st.momentum_drift()

@@ -95,8 +95,11 @@ class KernelState:
         """Physical time (inf beyond the float range: see ln_time); ``t_int`` relative to the origin."""
         if t_int is None and self.t_final is not None:
             return self.t_final
+        t = self._absolute(t_int)
+        if not math.isfinite(t):
+            return math.nan  # the internal clock overflowed (a non_finite run): unknown, as ln_time says
         try:
-            return math.ldexp(self._absolute(t_int), self.k)
+            return math.ldexp(t, self.k)
         except OverflowError:
             return math.inf
 
@@ -104,7 +107,22 @@ class KernelState:
         """Natural log of the physical time, exact at any magnitude (-inf at t = 0)."""
         if t_int is None and self.t_final is not None:
             return math.log(self.t_final) if self.t_final > 0 else -math.inf
-        return engine.ln_time(self._absolute(t_int), self.k)
+        t = self._absolute(t_int)
+        if not math.isfinite(t):
+            return math.nan  # a clock that left the float range (a non_finite run): unknown, neither 0 nor inf
+        return engine.ln_time(t, self.k)
+
+    def clock_finite(self):
+        """Whether the clock (its origin and now) is a finite time: it leaves the
+        float range where physical time times the internal speed scale does."""
+        return math.isfinite(self._absolute()) and math.isfinite(self.ef[layout.E_T_NOW])
+
+    def approaching(self):
+        """Whether some pair (or an end grain and its wall) is closing: a
+        collision is due, though the kernel may have found no finite time for it
+        (a gap near the float range over a slow closing speed)."""
+        t = self.ef[layout.E_T_NOW]
+        return any(engine._slot_now(s, t, self.rec, self.xref, self.cold)[1] > 0.0 for s in range(self.rec.shape[0]))
 
     def reschedule(self):
         """Schedule every slot's next event from now and rebuild the queue."""
@@ -147,6 +165,7 @@ class KernelState:
         self.lost_fraction += math.ldexp(loss / self.sumv2_0, scale) if self.sumv2_0 > 0 else 0.0
         self.ef[layout.E_SUMV2] = exact
         self.ef[layout.E_LOSS] = 0.0
+        self.epoch_start = exact  # a next epoch starts here (also if no renormalisation follows: at rest)
         return exact
 
     def momentum_drift(self):
@@ -161,7 +180,6 @@ class KernelState:
         moves with the centre of mass)."""
         exact = self.close_epoch()
         if exact <= 0.0:
-            self.epoch_start = exact  # the epoch is closed: the run's last close has none to check
             return False
         if self.ring:
             # momentum is conserved, so its round-off drift would be scaled up
@@ -170,13 +188,15 @@ class KernelState:
             engine.shift_velocities(float(np.mean(self.v)), self.ef[layout.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
             exact = sum_squares(self.v)
             self.ef[layout.E_SUMV2] = exact
+            self.epoch_start = exact  # the removed drift is no loss of the next epoch
             if exact <= 0.0:
-                self.epoch_start = exact
                 return False  # every grain moves with the centre of mass: none collides again
         q = exact / self.n
         # (for a subnormal sum, exact / n may round to 0)
         k = int(round(-0.5 * (math.log2(q) if q > 0.0 else math.log2(exact) - math.log2(self.n))))
         engine.renormalise(k, self.rec, self.tcoll, self.cold, self.qf, self.ef, self.es)
+        # from the physical values (the kernel's scaling is exact but for an under- or overflow)
+        self.ef[layout.E_TC], self.ef[layout.E_DELTA] = layout.regularisation_scales(self.p, self.k)
         if self.ring:
             self.reschedule()
         self.epoch_start = self.ef[layout.E_SUMV2]
