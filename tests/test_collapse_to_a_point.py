@@ -2,15 +2,14 @@
 
 On a ring of 10 grains at alpha = 0.5 the engine resolves the collapse in
 time (velocities and clock are renormalised, the clock's origin moves) until
-the cluster's gaps, physical lengths, fall to 1e-310 of the ring: event
-times and the queue's bucket width become subnormal.  The width's inverse
-then overflowed to inf, every event fell into bucket inf and the run ended as
-``queue_stuck``, an internal error, in every one of 25 seeds.  On a ring of 5
-at alpha = 0.1 the last merge left every grain moving with the centre of
-mass and the renormalisation took the log of 0 (a ValueError).  Both runs
-must end in a defined state: the collapse detected, and with
-``on_collapse="continue"`` the merged grains at rest in the centre-of-mass
-frame, so that no collision happens again.
+the cluster's gaps, physical lengths, are subnormal: so are the event times
+and the queue's bucket width, whose inverse must stay finite (an infinite
+one puts every event into bucket inf, and the queue finds none).  On a ring
+of 5 at alpha = 0.1 the last merge leaves every grain moving with the centre
+of mass, a sum of v^2 of 0 once the mean is removed.  Both runs must end in a
+defined state: the collapse detected, and with ``on_collapse="continue"``
+the merged grains at rest in the centre-of-mass frame, so that no collision
+happens again.
 """
 
 import math
@@ -61,4 +60,4 @@ def test_the_bucket_width_keeps_a_finite_inverse(width):
 def test_a_normal_width_is_left_as_it_is():
     for width, t_now in [(1e-3, 1.0), (1e-250, 1e-240), (3.0, 0.0)]:
         assert queue._clamp_width(width, t_now) == width
-    assert queue._clamp_width(1e-30, 1.0) == 2.0**-50  # the relative floor
+    assert queue._clamp_width(1e-30, 1.0) == queue.MIN_WIDTH_REL  # the relative floor, at t_now = 1

@@ -75,8 +75,8 @@ def test_a_run_that_comes_to_rest_closes_every_epoch_of_its_ledger(kw):
     # which reported an epoch error of exactly 1 (all of its energy
     # unaccounted for).  Such runs come to rest by the merges past a continued
     # collapse, whose velocity (the pair's mean on a grid 2**-52 of the
-    # zero-time run's first closing speed) leaves real epoch errors: these
-    # cases give 0.008-0.5, far below the initial energy (the run's ledger)
+    # zero-time run's first closing speed) leaves real epoch errors, small
+    # against the initial energy (the run's ledger)
     a = gg.simulate(length=float(kw["n"]), on_collapse="continue", max_events=200_000, **kw).attrs
     assert a["status"] == "no_more_collisions" and a["final_ln_T"] == -math.inf
     assert a["energy_ledger_epoch_error_max"] < 0.9

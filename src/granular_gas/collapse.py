@@ -59,6 +59,8 @@ import sys
 import numpy as np
 import pandas as pd
 
+from .impl.observe import pair_moments
+
 THRESHOLD = 30.0
 ONSET_LEVEL = 2.0
 SPAN = 1.0
@@ -80,14 +82,12 @@ def initial_collision_frequency(n, length, v_max=1.0, init="uniform"):
 
 
 def _ln_initial_collision_frequency(n, length, v_max, init):
-    """ln of :func:`initial_collision_frequency`, in logs: the product under- or
+    """ln of :func:`initial_collision_frequency`, from logs: the product under- or
     overflows where L and v_max lie near the ends of the float range (-inf at v_max = 0)."""
-    if init not in ("uniform", "gaussian"):
-        initial_collision_frequency(n, length, v_max, init)  # raises, naming init
+    per_length_and_speed = initial_collision_frequency(n, 1.0, 1.0, init)  # (raises, naming init)
     if not v_max > 0:
         return -math.inf
-    shape = 2.0 / 3.0 if init == "uniform" else 2.0 / math.sqrt(3.0 * math.pi)
-    return math.log(n) - math.log(length) + math.log(v_max) + math.log(shape)
+    return math.log(per_length_and_speed) - math.log(length) + math.log(v_max)
 
 
 def _ln_state_collision_frequency(n, length, v):
@@ -97,10 +97,7 @@ def _ln_state_collision_frequency(n, length, v):
     speed = float(np.max(np.abs(v))) if v.size else 0.0
     if v.size < 2 or speed == 0.0:
         return -math.inf
-    u = np.sort(v / speed)
-    k = np.arange(u.size, dtype=float)
-    # sum over pairs i < j of u_j - u_i, from the sorted values
-    mean = float(np.sum(u * (2.0 * k - (u.size - 1)))) / (0.5 * u.size * (u.size - 1))
+    mean, _ = pair_moments(v / speed)
     if not mean > 0.0:
         return -math.inf
     return math.log(n) - math.log(length) + math.log(speed) + math.log(mean)

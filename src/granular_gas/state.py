@@ -188,9 +188,11 @@ class KernelState:
             engine.shift_velocities(float(np.mean(self.v)), self.ef[layout.E_T_NOW], self.rec, self.xref, self.cold, self.pk)
             exact = sum_squares(self.v)
             self.ef[layout.E_SUMV2] = exact
-            self.epoch_start = exact  # the removed drift is no loss of the next epoch
             if exact <= 0.0:
-                return False  # every grain moves with the centre of mass: none collides again
+                # every grain moves with the centre of mass: none collides again;
+                # the removed drift is no loss of the epoch the run's end closes
+                self.epoch_start = exact
+                return False
         q = exact / self.n
         # (for a subnormal sum, exact / n may round to 0)
         k = int(round(-0.5 * (math.log2(q) if q > 0.0 else math.log2(exact) - math.log2(self.n))))

@@ -1044,9 +1044,11 @@ def shift_velocities(u, t, rec, xref, cold, pk):
 def renormalise(k, rec, tcoll, cold, qf, ef, es):
     """Scale velocities by ``2**k`` and the clock by ``2**-k``; exact, O(n).
 
-    Every stored time (and the origin), the bucket width and the
-    regularisation parameters are scaled with it, so bucket indices and all
-    comparisons are unchanged.  Gaps are lengths: unchanged.
+    Every stored time (and the origin) and the bucket width are scaled with
+    it, so bucket indices and all comparisons are unchanged.  Gaps are
+    lengths: unchanged.  The caller sets t_c and delta again from their
+    physical values (``layout.regularisation_scales``: scaled, they could
+    under- or overflow on the way).
     """
     up = 2.0**k
     down = 2.0**-k
@@ -1065,8 +1067,6 @@ def renormalise(k, rec, tcoll, cold, qf, ef, es):
     ef[E_T_NOW] *= down
     ef[E_ORIGIN_HI] *= down
     ef[E_ORIGIN_LO] *= down
-    ef[E_TC] *= down
-    ef[E_DELTA] *= up
     ef[E_SUMV2] *= up * up
     ef[E_LOSS] *= up * up
     ef[E_COLLAPSE_T] *= down
